@@ -1,0 +1,92 @@
+//! A fixed-capacity set of small integers, stored as 64-bit words.
+//!
+//! Used for the precedence closure and, later, per-task robot masks. Hash and
+//! equality look at the words only, so equal sets of equal capacity compare
+//! equal.
+
+#[derive(Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct BitSet {
+    words: Vec<u64>,
+}
+
+impl BitSet {
+    /// An empty set that can hold `0..capacity`.
+    pub fn new(capacity: usize) -> BitSet {
+        BitSet {
+            words: vec![0; capacity.div_ceil(64)],
+        }
+    }
+
+    pub fn insert(&mut self, i: usize) -> bool {
+        let (w, b) = (i / 64, 1u64 << (i % 64));
+        let fresh = self.words[w] & b == 0;
+        self.words[w] |= b;
+        fresh
+    }
+
+    pub fn remove(&mut self, i: usize) {
+        self.words[i / 64] &= !(1u64 << (i % 64));
+    }
+
+    pub fn contains(&self, i: usize) -> bool {
+        self.words
+            .get(i / 64)
+            .is_some_and(|w| w & (1u64 << (i % 64)) != 0)
+    }
+
+    pub fn union_with(&mut self, other: &BitSet) {
+        for (a, b) in self.words.iter_mut().zip(&other.words) {
+            *a |= b;
+        }
+    }
+
+    pub fn len(&self) -> usize {
+        self.words.iter().map(|w| w.count_ones() as usize).sum()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.words.iter().all(|&w| w == 0)
+    }
+
+    /// Members in increasing order.
+    ///
+    /// ```
+    /// let mut s = itags::bitset::BitSet::new(130);
+    /// s.insert(129);
+    /// s.insert(3);
+    /// assert_eq!(s.iter().collect::<Vec<_>>(), vec![3, 129]);
+    /// ```
+    pub fn iter(&self) -> impl Iterator<Item = usize> + '_ {
+        self.words.iter().enumerate().flat_map(|(wi, &w)| {
+            let mut rest = w;
+            std::iter::from_fn(move || {
+                (rest != 0).then(|| {
+                    let b = rest.trailing_zeros() as usize;
+                    rest &= rest - 1;
+                    wi * 64 + b
+                })
+            })
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::BitSet;
+
+    #[test]
+    fn insert_contains_union() {
+        let mut a = BitSet::new(100);
+        assert!(a.insert(5));
+        assert!(!a.insert(5));
+        a.insert(64);
+        let mut b = BitSet::new(100);
+        b.insert(99);
+        a.union_with(&b);
+        assert_eq!(a.iter().collect::<Vec<_>>(), vec![5, 64, 99]);
+        assert_eq!(a.len(), 3);
+        assert!(!a.contains(6) && !a.contains(1000));
+        a.remove(64);
+        assert!(!a.contains(64));
+    }
+}

@@ -1,0 +1,302 @@
+//! Plane geometry shared by validation, motion planning and verification.
+//!
+//! Plain functions on [`Point`] and slices of points; polygons are simple
+//! rings in either orientation, not closed (the last point is not repeated).
+
+use serde::{Deserialize, Serialize};
+
+/// Lengths closer than this are treated as equal (map units).
+pub const LENGTH_EPS: f64 = 1e-9;
+
+/// A point of the plane, in map units.
+#[derive(Clone, Copy, Debug, PartialEq, Default, Serialize, Deserialize)]
+#[serde(from = "[f64; 2]", into = "[f64; 2]")]
+pub struct Point {
+    pub x: f64,
+    pub y: f64,
+}
+
+impl Point {
+    pub const fn new(x: f64, y: f64) -> Point {
+        Point { x, y }
+    }
+
+    pub fn is_finite(self) -> bool {
+        self.x.is_finite() && self.y.is_finite()
+    }
+
+    pub fn distance(self, other: Point) -> f64 {
+        (self.x - other.x).hypot(self.y - other.y)
+    }
+
+    fn sub(self, other: Point) -> Point {
+        Point::new(self.x - other.x, self.y - other.y)
+    }
+
+    fn dot(self, other: Point) -> f64 {
+        self.x * other.x + self.y * other.y
+    }
+}
+
+impl From<[f64; 2]> for Point {
+    fn from([x, y]: [f64; 2]) -> Point {
+        Point { x, y }
+    }
+}
+
+impl From<Point> for [f64; 2] {
+    fn from(p: Point) -> [f64; 2] {
+        [p.x, p.y]
+    }
+}
+
+impl std::fmt::Display for Point {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "({}, {})", self.x, self.y)
+    }
+}
+
+/// An axis-aligned rectangle.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Rect {
+    pub min: Point,
+    pub max: Point,
+}
+
+impl Rect {
+    /// Whether the disc of radius `r` around `p` lies inside the rectangle.
+    pub fn contains_disc(&self, p: Point, r: f64) -> bool {
+        p.x - r >= self.min.x - LENGTH_EPS
+            && p.x + r <= self.max.x + LENGTH_EPS
+            && p.y - r >= self.min.y - LENGTH_EPS
+            && p.y + r <= self.max.y + LENGTH_EPS
+    }
+
+    pub fn width(&self) -> f64 {
+        self.max.x - self.min.x
+    }
+
+    pub fn height(&self) -> f64 {
+        self.max.y - self.min.y
+    }
+}
+
+/// Twice the signed area of triangle (a, b, c): positive when counter-clockwise.
+pub fn orient(a: Point, b: Point, c: Point) -> f64 {
+    (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x)
+}
+
+/// Signed area of a ring (positive when counter-clockwise).
+pub fn signed_area(ring: &[Point]) -> f64 {
+    let n = ring.len();
+    (0..n)
+        .map(|i| {
+            let (a, b) = (ring[i], ring[(i + 1) % n]);
+            a.x * b.y - b.x * a.y
+        })
+        .sum::<f64>()
+        / 2.0
+}
+
+/// Distance from `p` to the segment a-b.
+pub fn point_segment_distance(p: Point, a: Point, b: Point) -> f64 {
+    let ab = b.sub(a);
+    let len2 = ab.dot(ab);
+    if len2 == 0.0 {
+        return p.distance(a);
+    }
+    let t = (p.sub(a).dot(ab) / len2).clamp(0.0, 1.0);
+    p.distance(Point::new(a.x + t * ab.x, a.y + t * ab.y))
+}
+
+/// Edges of a ring as point pairs, the closing edge last.
+pub fn ring_edges(ring: &[Point]) -> impl Iterator<Item = (Point, Point)> + '_ {
+    (0..ring.len()).map(move |i| (ring[i], ring[(i + 1) % ring.len()]))
+}
+
+/// Whether `p` lies strictly inside the ring (points on the boundary are not).
+///
+/// ```
+/// use itags::geometry::{Point, ring_contains};
+/// let square = [Point::new(0.0, 0.0), Point::new(2.0, 0.0), Point::new(2.0, 2.0), Point::new(0.0, 2.0)];
+/// assert!(ring_contains(&square, Point::new(1.0, 1.0)));
+/// assert!(!ring_contains(&square, Point::new(2.0, 1.0)));
+/// assert!(!ring_contains(&square, Point::new(3.0, 1.0)));
+/// ```
+pub fn ring_contains(ring: &[Point], p: Point) -> bool {
+    if ring_boundary_distance(ring, p) <= LENGTH_EPS {
+        return false;
+    }
+    let mut inside = false;
+    for (a, b) in ring_edges(ring) {
+        if (a.y > p.y) != (b.y > p.y) {
+            let x = a.x + (p.y - a.y) * (b.x - a.x) / (b.y - a.y);
+            if x > p.x {
+                inside = !inside;
+            }
+        }
+    }
+    inside
+}
+
+/// Distance from `p` to the boundary of the ring.
+pub fn ring_boundary_distance(ring: &[Point], p: Point) -> f64 {
+    ring_edges(ring)
+        .map(|(a, b)| point_segment_distance(p, a, b))
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// Whether the disc of radius `r` around `p` overlaps the interior of the ring.
+/// A disc that only touches the boundary does not.
+pub fn disc_hits_ring(ring: &[Point], p: Point, r: f64) -> bool {
+    ring_contains(ring, p) || ring_boundary_distance(ring, p) < r - LENGTH_EPS
+}
+
+fn on_segment(a: Point, b: Point, p: Point) -> bool {
+    p.x >= a.x.min(b.x) - LENGTH_EPS
+        && p.x <= a.x.max(b.x) + LENGTH_EPS
+        && p.y >= a.y.min(b.y) - LENGTH_EPS
+        && p.y <= a.y.max(b.y) + LENGTH_EPS
+}
+
+/// Whether the closed segments a-b and c-d have a point in common.
+pub fn segments_intersect(a: Point, b: Point, c: Point, d: Point) -> bool {
+    let (d1, d2) = (orient(c, d, a), orient(c, d, b));
+    let (d3, d4) = (orient(a, b, c), orient(a, b, d));
+    if ((d1 > 0.0 && d2 < 0.0) || (d1 < 0.0 && d2 > 0.0))
+        && ((d3 > 0.0 && d4 < 0.0) || (d3 < 0.0 && d4 > 0.0))
+    {
+        return true;
+    }
+    (d1 == 0.0 && on_segment(c, d, a))
+        || (d2 == 0.0 && on_segment(c, d, b))
+        || (d3 == 0.0 && on_segment(a, b, c))
+        || (d4 == 0.0 && on_segment(a, b, d))
+}
+
+/// What makes a ring unusable as a polygon.
+#[derive(Clone, Debug, PartialEq)]
+pub enum RingDefect {
+    TooFewPoints(usize),
+    NotFinite(usize),
+    RepeatedPoint {
+        first: usize,
+        second: usize,
+    },
+    /// Edges `first` and `second` (edge i runs from point i to point i + 1)
+    /// cross or overlap.
+    SelfIntersection {
+        first: usize,
+        second: usize,
+    },
+    ZeroArea,
+}
+
+/// Checks that a ring is a simple polygon: at least 3 finite, distinct points,
+/// no two non-adjacent edges touching, adjacent edges meeting only at their
+/// shared point, non-zero area. Returns the first defect found.
+///
+/// O(n^2) in the number of points; fine for hand-written and generated maps.
+pub fn check_ring(ring: &[Point]) -> Result<(), RingDefect> {
+    let n = ring.len();
+    if n < 3 {
+        return Err(RingDefect::TooFewPoints(n));
+    }
+    if let Some(i) = ring.iter().position(|p| !p.is_finite()) {
+        return Err(RingDefect::NotFinite(i));
+    }
+    for i in 0..n {
+        for j in i + 1..n {
+            if ring[i] == ring[j] {
+                return Err(RingDefect::RepeatedPoint {
+                    first: i,
+                    second: j,
+                });
+            }
+        }
+    }
+    for i in 0..n {
+        let (a, b) = (ring[i], ring[(i + 1) % n]);
+        for j in i + 1..n {
+            let (c, d) = (ring[j], ring[(j + 1) % n]);
+            let adjacent_after = j == i + 1;
+            let adjacent_before = i == 0 && j == n - 1;
+            let touch = if adjacent_after {
+                // Shared point b == c; they overlap when d lies back on a-b.
+                orient(a, b, d) == 0.0 && (d.sub(b)).dot(a.sub(b)) > 0.0
+            } else if adjacent_before {
+                // Shared point a == d; overlap when c lies back on a-b.
+                orient(a, b, c) == 0.0 && (c.sub(a)).dot(b.sub(a)) > 0.0
+            } else {
+                segments_intersect(a, b, c, d)
+            };
+            if touch {
+                return Err(RingDefect::SelfIntersection {
+                    first: i,
+                    second: j,
+                });
+            }
+        }
+    }
+    if signed_area(ring).abs() <= LENGTH_EPS {
+        return Err(RingDefect::ZeroArea);
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn ring(points: &[[f64; 2]]) -> Vec<Point> {
+        points.iter().map(|&p| p.into()).collect()
+    }
+
+    #[test]
+    fn simple_rings_pass_and_defects_are_named() {
+        let square = ring(&[[0., 0.], [4., 0.], [4., 4.], [0., 4.]]);
+        assert_eq!(check_ring(&square), Ok(()));
+        let l_shape = ring(&[[0., 0.], [4., 0.], [4., 1.], [1., 1.], [1., 4.], [0., 4.]]);
+        assert_eq!(check_ring(&l_shape), Ok(()));
+        assert_eq!(
+            check_ring(&ring(&[[0., 0.], [1., 0.]])),
+            Err(RingDefect::TooFewPoints(2))
+        );
+        assert_eq!(
+            check_ring(&ring(&[[0., 0.], [1., 0.], [1., 1.], [0., 0.]])),
+            Err(RingDefect::RepeatedPoint {
+                first: 0,
+                second: 3
+            })
+        );
+        // A bow tie: edges 0 (0,0)-(2,2) and 2 (2,0)-(0,2) cross.
+        assert_eq!(
+            check_ring(&ring(&[[0., 0.], [2., 2.], [2., 0.], [0., 2.]])),
+            Err(RingDefect::SelfIntersection {
+                first: 0,
+                second: 2
+            })
+        );
+        // A spike doubling back along its own edge.
+        assert!(matches!(
+            check_ring(&ring(&[[0., 0.], [4., 0.], [2., 0.], [2., 3.]])),
+            Err(RingDefect::SelfIntersection { .. })
+        ));
+        assert_eq!(
+            check_ring(&ring(&[[0., 0.], [1., 1.], [3., 3.]])),
+            Err(RingDefect::ZeroArea)
+        );
+    }
+
+    #[test]
+    fn containment_and_distance() {
+        let square = ring(&[[0., 0.], [4., 0.], [4., 4.], [0., 4.]]);
+        assert!(ring_contains(&square, Point::new(2., 2.)));
+        assert!(!ring_contains(&square, Point::new(4., 2.)));
+        assert!((ring_boundary_distance(&square, Point::new(7., 8.)) - 5.0).abs() < 1e-12);
+        // 1.0 from the right edge: a disc of radius 1 touches, 1.5 overlaps.
+        assert!(!disc_hits_ring(&square, Point::new(5., 2.), 1.0));
+        assert!(disc_hits_ring(&square, Point::new(5., 2.), 1.5));
+        assert!((signed_area(&square) - 16.0).abs() < 1e-12);
+    }
+}

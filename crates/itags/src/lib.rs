@@ -1,0 +1,15 @@
+//! `itags`: trait-based task allocation, scheduling and motion planning for
+//! heterogeneous robot teams, after "An Interleaved Approach to Trait-Based
+//! Task Allocation and Scheduling" (Neville, Messing et al., ICRA 2021).
+//!
+//! The modules follow the paper's layers. Data flows one way: the problem
+//! model feeds every layer; nothing here keeps global state.
+//!
+//! - [`problem`]: the problem model, the `itags-problem/1` format, validation.
+//! - [`geometry`]: plane geometry shared by the layers and the verifier.
+//! - [`domain`]: problem generators.
+
+pub mod bitset;
+pub mod domain;
+pub mod geometry;
+pub mod problem;
