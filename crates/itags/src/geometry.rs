@@ -194,7 +194,8 @@ pub enum RingDefect {
 
 /// Checks that a ring is a simple polygon: at least 3 finite, distinct points,
 /// no two non-adjacent edges touching, adjacent edges meeting only at their
-/// shared point, non-zero area. Returns the first defect found.
+/// shared point, not all on one line, non-zero area. Returns the first
+/// defect found.
 ///
 /// O(n^2) in the number of points; fine for hand-written and generated maps.
 pub fn check_ring(ring: &[Point]) -> Result<(), RingDefect> {
@@ -214,6 +215,9 @@ pub fn check_ring(ring: &[Point]) -> Result<(), RingDefect> {
                 });
             }
         }
+    }
+    if ring.iter().all(|&p| orient(ring[0], ring[1], p) == 0.0) {
+        return Err(RingDefect::ZeroArea);
     }
     for i in 0..n {
         let (a, b) = (ring[i], ring[(i + 1) % n]);

@@ -1,1 +1,3 @@
-//! Problem generators.
+//! Problem generators and, later, map importers.
+
+pub mod random;

@@ -126,9 +126,7 @@ impl Scanner<'_> {
                 return Some(key_at);
             }
             self.skip_value()?;
-            if self.eat(b',').is_none() {
-                return None;
-            }
+            self.eat(b',')?;
         }
         None
     }

@@ -36,7 +36,9 @@ pub(super) fn parse(text: &str, base: Option<&Path>) -> Result<Validated, Report
     };
     let value: Value =
         serde_json::from_str(text).map_err(|e| fail(json_error(JsonPath::root(), &e)))?;
-    check_format_tag(&value).map_err(|d| fail(located(d, text)))?;
+    if let Some(d) = format_tag_problem(&value) {
+        return Err(fail(located(d, text)));
+    }
 
     let mut unknown_keys = Vec::new();
     let mut de = serde_json::Deserializer::from_str(text);
@@ -62,7 +64,14 @@ pub(super) fn parse(text: &str, base: Option<&Path>) -> Result<Validated, Report
         Err(report) => (None, report.diagnostics),
     };
     diagnostics.extend(more);
-    let diagnostics: Vec<Diagnostic> = diagnostics.into_iter().map(|d| located(d, text)).collect();
+    let mut diagnostics: Vec<Diagnostic> =
+        diagnostics.into_iter().map(|d| located(d, text)).collect();
+    diagnostics.sort_by_key(|d| {
+        (
+            std::cmp::Reverse(d.severity),
+            d.location.map(|l| (l.line, l.column)),
+        )
+    });
     match outcome {
         Some(problem) => Ok((problem, diagnostics)),
         None => Err(Report { diagnostics }),
@@ -128,9 +137,10 @@ fn ignored_path(p: &serde_ignored::Path) -> JsonPath {
     out
 }
 
-fn check_format_tag(value: &Value) -> Result<(), Diagnostic> {
+/// What is wrong with the document's `format` tag, if anything.
+fn format_tag_problem(value: &Value) -> Option<Diagnostic> {
     let Some(object) = value.as_object() else {
-        return Err(
+        return Some(
             Diagnostic::error(JsonPath::root(), "a problem file must be a JSON object").help(
                 format!("start the file with {{\"format\": \"{PROBLEM_FORMAT}\", ..."),
             ),
@@ -138,23 +148,23 @@ fn check_format_tag(value: &Value) -> Result<(), Diagnostic> {
     };
     let path = JsonPath::root().key("format");
     match object.get("format") {
-        None => Err(
+        None => Some(
             Diagnostic::error(JsonPath::root(), "missing key \"format\"")
                 .help(format!("add \"format\": \"{PROBLEM_FORMAT}\"")),
         ),
-        Some(Value::String(s)) if s == PROBLEM_FORMAT => Ok(()),
-        Some(Value::String(s)) if s.starts_with("itags-solution/") => Err(Diagnostic::error(
-            path,
-            format!("\"{s}\" is a solution file, not a problem"),
-        )
-        .help("pass the problem file; solutions are checked by `itags verify`")),
-        Some(Value::String(s)) if s.starts_with("itags-problem/") => Err(Diagnostic::error(
-            path,
-            format!("unknown format version \"{s}\""),
-        )
-        .help(format!("this build reads \"{PROBLEM_FORMAT}\""))),
-        Some(other) => Err(Diagnostic::error(path, format!("unknown format {other}"))
-            .help(format!("set \"format\": \"{PROBLEM_FORMAT}\""))),
+        Some(Value::String(s)) if s == PROBLEM_FORMAT => None,
+        Some(Value::String(s)) if s.starts_with("itags-solution/") => Some(
+            Diagnostic::error(path, format!("\"{s}\" is a solution file, not a problem"))
+                .help("pass the problem file; solutions are checked by `itags verify`"),
+        ),
+        Some(Value::String(s)) if s.starts_with("itags-problem/") => Some(
+            Diagnostic::error(path, format!("unknown format version \"{s}\""))
+                .help(format!("this build reads \"{PROBLEM_FORMAT}\"")),
+        ),
+        Some(other) => Some(
+            Diagnostic::error(path, format!("unknown format {other}"))
+                .help(format!("set \"format\": \"{PROBLEM_FORMAT}\"")),
+        ),
     }
 }
 
@@ -162,6 +172,7 @@ fn check_format_tag(value: &Value) -> Result<(), Diagnostic> {
 /// names as it is built.
 struct Names<'a> {
     kind: &'static str,
+    plural: &'static str,
     index: BTreeMap<&'a str, usize>,
 }
 
@@ -188,7 +199,20 @@ impl<'a> Names<'a> {
                 index.insert(name, i);
             }
         }
-        Names { kind, index }
+        let plural = match kind {
+            "species" => "species",
+            "trait" => "traits",
+            "place" => "places",
+            "robot" => "robots",
+            "task" => "tasks",
+            "obstacle" => "obstacles",
+            _ => "regions",
+        };
+        Names {
+            kind,
+            plural,
+            index,
+        }
     }
 
     fn get(&self, name: &str) -> Option<usize> {
@@ -214,7 +238,7 @@ impl<'a> Names<'a> {
             help.push_str(&format!("no {} is defined", self.kind));
         } else {
             let known: Vec<&str> = self.index.keys().copied().take(12).collect();
-            help.push_str(&format!("known {}s: {}", self.kind, known.join(", ")));
+            help.push_str(&format!("known {}: {}", self.plural, known.join(", ")));
             if self.index.len() > 12 {
                 help.push_str(", ...");
             }
@@ -392,11 +416,7 @@ pub(super) fn validate(file: &ProblemFile, base: Option<&Path>) -> Result<Valida
             .map(|(i, s)| (root().key("species").index(i).key("name"), s.name.as_str())),
         &mut c.diags,
     );
-    let map = map(&mut c, &file.map, base);
-    let polygons = match &map {
-        Some(Map::Polygons(p)) => Some(p.clone()),
-        _ => None,
-    };
+    let (map, polygons) = map(&mut c, &file.map, base);
     let bounds = polygons.as_ref().map(|p| p.bounds);
 
     // Places, then every point that refers to them.
@@ -598,11 +618,13 @@ fn species(c: &mut Checker, s: &SpeciesSpec, path: JsonPath) -> Option<Species> 
         return None;
     }
     let space = c.space(&s.space);
-    (speed_ok && radius_ok).then(|| Species {
+    // Kept even with a bad speed or radius (already reported), so that checks
+    // of the team's traits still count this species; the problem is not built.
+    Some(Species {
         name: s.name.clone(),
         traits,
-        speed: s.speed,
-        radius: s.radius,
+        speed: if speed_ok { s.speed } else { 1.0 },
+        radius: if radius_ok { s.radius } else { 0.0 },
         space,
     })
 }
@@ -635,10 +657,13 @@ fn check_point(
     true
 }
 
-fn map(c: &mut Checker, spec: &MapSpec, base: Option<&Path>) -> Option<Map> {
+/// The map, when it has no errors, and the part of an inline map that is
+/// sound enough to check points against (valid bounds, valid obstacles and
+/// regions) even when other parts have errors.
+fn map(c: &mut Checker, spec: &MapSpec, base: Option<&Path>) -> (Option<Map>, Option<PolygonMap>) {
     let path = root().key("map");
     let o: &MapObject = match spec {
-        MapSpec::Open => return Some(Map::Open),
+        MapSpec::Open => return (Some(Map::Open), None),
         MapSpec::Object(o) => o,
     };
     if let Some(file) = &o.file {
@@ -687,7 +712,7 @@ fn map(c: &mut Checker, spec: &MapSpec, base: Option<&Path>) -> Option<Map> {
             );
             ok = false;
         }
-        return match format {
+        let map = match format {
             Some(format) if ok => Some(Map::File {
                 file: file.clone(),
                 path: resolved,
@@ -695,6 +720,7 @@ fn map(c: &mut Checker, spec: &MapSpec, base: Option<&Path>) -> Option<Map> {
             }),
             _ => None,
         };
+        return (map, None);
     }
     if o.format.is_some() {
         c.error(
@@ -708,10 +734,11 @@ fn map(c: &mut Checker, spec: &MapSpec, base: Option<&Path>) -> Option<Map> {
                 "add \"bounds\": {\"min\": [x, y], \"max\": [x, y]}, or use \"map\": \"open\"",
             ),
         );
-        return None;
+        return (None, None);
     };
-    let mut ok = true;
-    if !b.min.is_finite() || !b.max.is_finite() || b.min.x >= b.max.x || b.min.y >= b.max.y {
+    let bounds_ok =
+        b.min.is_finite() && b.max.is_finite() && b.min.x < b.max.x && b.min.y < b.max.y;
+    if !bounds_ok {
         c.error(
             Diagnostic::error(
                 path.key("bounds"),
@@ -719,8 +746,10 @@ fn map(c: &mut Checker, spec: &MapSpec, base: Option<&Path>) -> Option<Map> {
             )
             .help("min must be smaller than max in both x and y"),
         );
-        ok = false;
     }
+    let mut ok = bounds_ok;
+    // The obstacles and regions that are sound, for the checkable map.
+    let (mut sound_obstacles, mut sound_regions) = (Vec::new(), Vec::new());
     let mut obstacles = Vec::new();
     for (i, ob) in o.obstacles.iter().enumerate() {
         let p = path.key("obstacles").index(i);
@@ -728,9 +757,13 @@ fn map(c: &mut Checker, spec: &MapSpec, base: Option<&Path>) -> Option<Map> {
             .name
             .as_ref()
             .map_or_else(|| format!("obstacle {i}"), |n| item_name("obstacle", n));
-        ok &= c.polygon(&ob.polygon, p.clone(), &item);
+        let polygon_ok = c.polygon(&ob.polygon, p.clone(), &item);
         let blocks = spaces_list(c, &ob.blocks, p.key("blocks"), &item, "blocks");
-        ok &= blocks.is_some();
+        if polygon_ok && blocks.is_some() {
+            sound_obstacles.push(i);
+        } else {
+            ok = false;
+        }
         obstacles.push(Obstacle {
             name: ob.name.clone(),
             polygon: ob.polygon.clone(),
@@ -744,10 +777,13 @@ fn map(c: &mut Checker, spec: &MapSpec, base: Option<&Path>) -> Option<Map> {
             .name
             .as_ref()
             .map_or_else(|| format!("region {i}"), |n| item_name("region", n));
-        ok &= c.polygon(&rg.polygon, p.clone(), &item);
-        let RegionSpec { spaces, .. } = rg;
-        let spaces = spaces_list(c, spaces, p.key("spaces"), &item, "spaces");
-        ok &= spaces.is_some();
+        let polygon_ok = c.polygon(&rg.polygon, p.clone(), &item);
+        let spaces = spaces_list(c, &rg.spaces, p.key("spaces"), &item, "spaces");
+        if polygon_ok && spaces.is_some() {
+            sound_regions.push(i);
+        } else {
+            ok = false;
+        }
         regions.push(Region {
             name: rg.name.clone(),
             polygon: rg.polygon.clone(),
@@ -785,16 +821,32 @@ fn map(c: &mut Checker, spec: &MapSpec, base: Option<&Path>) -> Option<Map> {
             .collect(),
         c,
     );
-    ok.then(|| {
-        Map::Polygons(PolygonMap {
-            bounds: Rect {
-                min: b.min,
-                max: b.max,
-            },
-            obstacles,
-            regions,
-        })
-    })
+    let full = PolygonMap {
+        bounds: Rect {
+            min: b.min,
+            max: b.max,
+        },
+        obstacles,
+        regions,
+    };
+    if ok {
+        return (Some(Map::Polygons(full.clone())), Some(full));
+    }
+    let checkable = bounds_ok.then(|| PolygonMap {
+        bounds: full.bounds,
+        obstacles: sound_obstacles
+            .iter()
+            .map(|&i| full.obstacles[i].clone())
+            .collect(),
+        // Without a broken region, sound points could look outside every
+        // region; check regions only when all are sound.
+        regions: if sound_regions.len() == full.regions.len() {
+            full.regions.clone()
+        } else {
+            Vec::new()
+        },
+    });
+    (None, checkable)
 }
 
 /// The spaces an obstacle blocks or a region belongs to; a space no species
@@ -1027,7 +1079,7 @@ fn team_checks(
     let n_traits = file.traits.len();
     for (ti, t) in tasks.iter().enumerate() {
         let Some(t) = t else { continue };
-        if t.is_milestone() || !complete_team {
+        if t.is_milestone() {
             continue;
         }
         let path = root().key("tasks").index(ti);
@@ -1096,13 +1148,24 @@ fn team_checks(
                 trait_name,
             );
             let total: f64 = team.iter().map(|(_, _, s)| s.traits[u]).sum();
-            if total < need * (1.0 - TRAIT_TOLERANCE) {
+            // Robots that did not resolve count as the best species, so that
+            // the error is certain whatever they turn out to be.
+            let best = species
+                .iter()
+                .flatten()
+                .map(|s| s.traits[u])
+                .fold(0.0, f64::max);
+            let bound = total + (robots.len() - team.len()) as f64 * best;
+            if bound < need * (1.0 - TRAIT_TOLERANCE) {
+                let has = if complete_team {
+                    format!("has only {total}")
+                } else {
+                    format!("has at most {bound}")
+                };
                 c.error(
                     Diagnostic::error(
                         at,
-                        format!(
-                            "requires {trait_name} {need}, but the whole team has only {total}"
-                        ),
+                        format!("requires {trait_name} {need}, but the whole team {has}"),
                     )
                     .item(&item)
                     .help(format!(
@@ -1111,7 +1174,7 @@ fn team_checks(
                 );
                 continue;
             }
-            if !points_ok {
+            if !points_ok || !complete_team {
                 continue;
             }
             let reachable: f64 = team

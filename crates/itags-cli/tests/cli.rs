@@ -1,0 +1,77 @@
+//! The `itags` binary as a user runs it.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn itags() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_itags"))
+}
+
+fn examples() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../examples")
+}
+
+#[test]
+fn validate_prints_a_summary_per_valid_file() {
+    let out = itags()
+        .arg("validate")
+        .args(["tiny.json", "small.json", "medium.json"].map(|f| examples().join(f)))
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8(out.stdout).unwrap();
+    assert!(out.status.success(), "{stdout}");
+    let lines: Vec<&str> = stdout.lines().collect();
+    assert_eq!(lines.len(), 3, "{stdout}");
+    assert!(lines[0].ends_with(
+        "tiny.json: ok: \"tiny\": 2 robots, 2 species, 3 tasks, 2 traits, 1 precedence, 0 mutex"
+    ));
+    assert!(lines[1].contains("small.json: ok: \"small\": 5 robots"));
+    assert!(lines[2].contains("medium.json: ok: \"medium\": 10 robots"));
+}
+
+#[test]
+fn validate_reports_every_error_and_fails() {
+    let dir = std::env::temp_dir().join(format!("itags-cli-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let text = std::fs::read_to_string(examples().join("tiny.json")).unwrap();
+    let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    v["robots"][0]["species"] = "no-such-species".into();
+    v["tasks"][0]["duration"] = (-1).into();
+    let bad = dir.join("bad.json");
+    std::fs::write(&bad, serde_json::to_string_pretty(&v).unwrap()).unwrap();
+    let out = itags()
+        .arg("validate")
+        .arg(examples().join("tiny.json"))
+        .arg(&bad)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8(out.stdout).unwrap();
+    assert_eq!(out.status.code(), Some(1), "{stdout}");
+    let errors: Vec<&str> = stdout.lines().filter(|l| l.contains(": error: ")).collect();
+    assert_eq!(errors.len(), 2, "{stdout}");
+    assert!(
+        errors[0].contains("bad.json:")
+            && errors[0].contains("unknown species \"no-such-species\"")
+    );
+    assert!(errors[1].contains("duration is -1"));
+    assert!(
+        stdout.contains("bad.json: invalid: 2 errors, 0 warnings"),
+        "{stdout}"
+    );
+    // A missing file is an invalid input, not a crash.
+    let out = itags()
+        .args(["validate", "/nonexistent/x.json"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8(out.stdout)
+        .unwrap()
+        .contains("cannot read /nonexistent/x.json"));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn usage_errors_exit_with_2() {
+    let out = itags().arg("validate").output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+}

@@ -1,0 +1,241 @@
+//! Random valid problems of a given size, for tests and benchmarks.
+//!
+//! The map is a square of `cells` x `cells` cells; buildings fill some cells
+//! (inset so streets stay open) and block `ground`, a few also block `air`.
+//! Every point sits at the centre of a cell that blocks nothing, so every
+//! robot can stand at every point; requirements never exceed the team.
+//!
+//! ```
+//! use itags::domain::random::RandomProblem;
+//! use itags::problem::Problem;
+//! let file = RandomProblem { robots: 4, tasks: 6, ..RandomProblem::default() }.generate(7);
+//! let (problem, _) = Problem::from_file(&file, None).unwrap();
+//! assert_eq!(problem.tasks().len(), 6);
+//! ```
+
+use rand::seq::SliceRandom;
+use rand::{Rng, SeedableRng};
+use rand_pcg::Pcg64Mcg;
+
+use crate::geometry::Point;
+use crate::problem::file::{
+    BoundsSpec, Entries, MapObject, MapSpec, ObstacleSpec, PointSpec, ProblemFile, RobotSpec,
+    SpeciesSpec, TaskSpec, PROBLEM_FORMAT,
+};
+
+/// Sizes and densities of a random problem.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RandomProblem {
+    pub robots: usize,
+    pub tasks: usize,
+    pub traits: usize,
+    pub species: usize,
+    /// Cells per side of the square map; 0 gives an open map.
+    pub cells: usize,
+    pub cell_size: f64,
+    /// Share of cells holding a building.
+    pub building_density: f64,
+    /// Chance that a pair (i, j), i < j, is a precedence pair.
+    pub precedence_density: f64,
+    pub mutex_pairs: usize,
+}
+
+impl Default for RandomProblem {
+    fn default() -> Self {
+        RandomProblem {
+            robots: 5,
+            tasks: 8,
+            traits: 3,
+            species: 3,
+            cells: 8,
+            cell_size: 25.0,
+            building_density: 0.3,
+            precedence_density: 0.15,
+            mutex_pairs: 1,
+        }
+    }
+}
+
+impl RandomProblem {
+    /// The problem for `seed`; the same seed always gives the same problem.
+    pub fn generate(&self, seed: u64) -> ProblemFile {
+        let mut rng = Pcg64Mcg::seed_from_u64(seed);
+        let traits: Vec<String> = (0..self.traits.max(1))
+            .map(|u| format!("trait-{u}"))
+            .collect();
+        let n_species = self.species.max(1);
+        let species: Vec<SpeciesSpec> = (0..n_species)
+            .map(|s| {
+                // Every species has at least one trait; species 0 has all, so
+                // every trait exists in the team.
+                let mut values = Vec::new();
+                for (u, t) in traits.iter().enumerate() {
+                    if s == 0 || rng.gen_bool(0.5) || (u == s % traits.len() && values.is_empty()) {
+                        values.push((t.clone(), round(rng.gen_range(0.5..5.0))));
+                    }
+                }
+                SpeciesSpec {
+                    name: format!("species-{s}"),
+                    traits: Entries(values),
+                    speed: round(rng.gen_range(1.0..10.0)),
+                    radius: round(rng.gen_range(0.0..1.0)),
+                    space: if s % 2 == 1 { "air" } else { "ground" }.to_string(),
+                }
+            })
+            .collect();
+
+        let (map, free_cells) = self.map(&mut rng);
+        let point = |rng: &mut Pcg64Mcg| match free_cells.choose(rng) {
+            Some(&p) => p,
+            None => Point::new(
+                round(rng.gen_range(0.0..100.0)),
+                round(rng.gen_range(0.0..100.0)),
+            ),
+        };
+
+        let robots: Vec<RobotSpec> = (0..self.robots.max(1))
+            .map(|r| RobotSpec {
+                name: format!("robot-{r}"),
+                // Species 0 first, so that every trait is in the team.
+                species: species[if r == 0 {
+                    0
+                } else {
+                    rng.gen_range(0..n_species)
+                }]
+                .name
+                .clone(),
+                at: PointSpec::At(point(&mut rng)),
+            })
+            .collect();
+        let team_total = |t: &str| -> f64 {
+            robots
+                .iter()
+                .map(|r| {
+                    let s = species.iter().find(|s| s.name == r.species).unwrap();
+                    s.traits
+                        .0
+                        .iter()
+                        .find(|(k, _)| k == t)
+                        .map_or(0.0, |(_, v)| *v)
+                })
+                .sum()
+        };
+
+        let tasks: Vec<TaskSpec> = (0..self.tasks)
+            .map(|i| {
+                let mut requires = Vec::new();
+                for t in &traits {
+                    if rng.gen_bool(0.4) || (requires.is_empty() && t == traits.last().unwrap()) {
+                        let cap = team_total(t);
+                        if cap > 0.0 {
+                            requires.push((t.clone(), round(cap * rng.gen_range(0.1..0.6))));
+                        }
+                    }
+                }
+                let from = point(&mut rng);
+                let to = rng.gen_bool(0.3).then(|| PointSpec::At(point(&mut rng)));
+                TaskSpec {
+                    name: format!("task-{i}"),
+                    requires: Entries(requires),
+                    duration: round(rng.gen_range(0.0..60.0)),
+                    from: PointSpec::At(from),
+                    to,
+                }
+            })
+            .collect();
+
+        let mut precedence = Vec::new();
+        for i in 0..self.tasks {
+            for j in i + 1..self.tasks {
+                if rng.gen_bool(self.precedence_density) {
+                    precedence.push((tasks[i].name.clone(), tasks[j].name.clone()));
+                }
+            }
+        }
+        let mut mutex = Vec::new();
+        for _ in 0..self.mutex_pairs {
+            if self.tasks >= 2 {
+                let a = rng.gen_range(0..self.tasks);
+                let b = (a + rng.gen_range(1..self.tasks)) % self.tasks;
+                mutex.push((tasks[a].name.clone(), tasks[b].name.clone()));
+            }
+        }
+
+        ProblemFile {
+            format: PROBLEM_FORMAT.to_string(),
+            name: format!("random-{seed}"),
+            description: None,
+            traits,
+            map,
+            places: Entries::default(),
+            species,
+            robots,
+            tasks,
+            precedence,
+            mutex,
+            solver: None,
+        }
+    }
+
+    /// The map and the centres of cells where anything can stand.
+    fn map(&self, rng: &mut Pcg64Mcg) -> (MapSpec, Vec<Point>) {
+        if self.cells == 0 {
+            return (MapSpec::Open, Vec::new());
+        }
+        let size = self.cell_size;
+        let inset = size * 0.2;
+        let mut obstacles = Vec::new();
+        let mut free = Vec::new();
+        for i in 0..self.cells {
+            for j in 0..self.cells {
+                let (x0, y0) = (i as f64 * size, j as f64 * size);
+                if rng.gen_bool(self.building_density) {
+                    let blocks = if rng.gen_bool(0.1) {
+                        vec!["ground".to_string(), "air".to_string()]
+                    } else {
+                        vec!["ground".to_string()]
+                    };
+                    let (a, b) = (inset, size - inset);
+                    obstacles.push(ObstacleSpec {
+                        name: Some(format!("building-{i}-{j}")),
+                        polygon: vec![
+                            Point::new(x0 + a, y0 + a),
+                            Point::new(x0 + b, y0 + a),
+                            Point::new(x0 + b, y0 + b),
+                            Point::new(x0 + a, y0 + b),
+                        ],
+                        blocks,
+                    });
+                } else {
+                    free.push(Point::new(x0 + size / 2.0, y0 + size / 2.0));
+                }
+            }
+        }
+        if free.is_empty() {
+            // Keep one open cell so that points exist.
+            let o = obstacles
+                .pop()
+                .expect("a map with no free cell has obstacles");
+            let c = o.polygon[0];
+            free.push(Point::new(
+                c.x - inset + size / 2.0,
+                c.y - inset + size / 2.0,
+            ));
+        }
+        let extent = self.cells as f64 * size;
+        let map = MapSpec::Object(MapObject {
+            bounds: Some(BoundsSpec {
+                min: Point::new(0.0, 0.0),
+                max: Point::new(extent, extent),
+            }),
+            obstacles,
+            ..MapObject::default()
+        });
+        (map, free)
+    }
+}
+
+/// Rounds to 1/100, so that generated files read well.
+fn round(v: f64) -> f64 {
+    (v * 100.0).round() / 100.0
+}
