@@ -160,6 +160,11 @@ fn duplicate_names() {
     expect_error(&v, "species[1].name", &["duplicate species name \"truck\""]);
     let v = mutated(|v| v["traits"] = json!(["water", "camera", "water"]));
     expect_error(&v, "traits[2]", &["duplicate trait name \"water\""]);
+    let v = mutated(|v| {
+        let o = v["map"]["obstacles"][0].clone();
+        v["map"]["obstacles"].as_array_mut().unwrap().push(o);
+    });
+    expect_error(&v, "map.obstacles[1].name", &["duplicate obstacle name \"block\""]);
 }
 
 #[test]

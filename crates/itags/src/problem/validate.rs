@@ -747,80 +747,72 @@ fn map(c: &mut Checker, spec: &MapSpec, base: Option<&Path>) -> (Option<Map>, Op
             .help("min must be smaller than max in both x and y"),
         );
     }
-    let mut ok = bounds_ok;
-    // The obstacles and regions that are sound, for the checkable map.
-    let (mut sound_obstacles, mut sound_regions) = (Vec::new(), Vec::new());
-    let mut obstacles = Vec::new();
-    for (i, ob) in o.obstacles.iter().enumerate() {
-        let p = path.key("obstacles").index(i);
-        let item = ob
-            .name
-            .as_ref()
-            .map_or_else(|| format!("obstacle {i}"), |n| item_name("obstacle", n));
-        let polygon_ok = c.polygon(&ob.polygon, p.clone(), &item);
-        let blocks = spaces_list(c, &ob.blocks, p.key("blocks"), &item, "blocks");
-        if polygon_ok && blocks.is_some() {
-            sound_obstacles.push(i);
-        } else {
-            ok = false;
-        }
-        obstacles.push(Obstacle {
-            name: ob.name.clone(),
-            polygon: ob.polygon.clone(),
-            blocks: blocks.unwrap_or_default(),
-        });
-    }
-    let mut regions = Vec::new();
-    for (i, rg) in o.regions.iter().enumerate() {
-        let p = path.key("regions").index(i);
-        let item = rg
-            .name
-            .as_ref()
-            .map_or_else(|| format!("region {i}"), |n| item_name("region", n));
-        let polygon_ok = c.polygon(&rg.polygon, p.clone(), &item);
-        let spaces = spaces_list(c, &rg.spaces, p.key("spaces"), &item, "spaces");
-        if polygon_ok && spaces.is_some() {
-            sound_regions.push(i);
-        } else {
-            ok = false;
-        }
-        regions.push(Region {
-            name: rg.name.clone(),
-            polygon: rg.polygon.clone(),
-            spaces: spaces.unwrap_or_default(),
-        });
-    }
-    let names = |kind: &'static str, list: Vec<(JsonPath, &str)>, c: &mut Checker| {
-        Names::build(kind, list, &mut c.diags);
-    };
-    names(
-        "obstacle",
-        o.obstacles
+    let obstacles: Vec<(Obstacle, bool)> = o
+        .obstacles
+        .iter()
+        .enumerate()
+        .map(|(i, ob)| {
+            let (polygon, blocks, sound) =
+                area(c, &path, "obstacles", i, &ob.name, &ob.polygon, &ob.blocks);
+            let name = ob.name.clone();
+            (
+                Obstacle {
+                    name,
+                    polygon,
+                    blocks,
+                },
+                sound,
+            )
+        })
+        .collect();
+    let regions: Vec<(Region, bool)> = o
+        .regions
+        .iter()
+        .enumerate()
+        .map(|(i, rg)| {
+            let (polygon, spaces, sound) =
+                area(c, &path, "regions", i, &rg.name, &rg.polygon, &rg.spaces);
+            let name = rg.name.clone();
+            (
+                Region {
+                    name,
+                    polygon,
+                    spaces,
+                },
+                sound,
+            )
+        })
+        .collect();
+    for (key, kind, names) in [
+        (
+            "obstacles",
+            "obstacle",
+            o.obstacles
+                .iter()
+                .map(|x| x.name.as_deref())
+                .collect::<Vec<_>>(),
+        ),
+        (
+            "regions",
+            "region",
+            o.regions.iter().map(|x| x.name.as_deref()).collect(),
+        ),
+    ] {
+        let named = names
             .iter()
             .enumerate()
-            .filter_map(|(i, ob)| {
-                Some((
-                    path.key("obstacles").index(i).key("name"),
-                    ob.name.as_deref()?,
-                ))
-            })
-            .collect(),
-        c,
-    );
-    names(
-        "region",
-        o.regions
-            .iter()
-            .enumerate()
-            .filter_map(|(i, rg)| {
-                Some((
-                    path.key("regions").index(i).key("name"),
-                    rg.name.as_deref()?,
-                ))
-            })
-            .collect(),
-        c,
-    );
+            .filter_map(|(i, n)| Some((path.key(key).index(i).key("name"), (*n)?)));
+        Names::build(kind, named, &mut c.diags);
+    }
+    let ok = bounds_ok && obstacles.iter().all(|(_, s)| *s) && regions.iter().all(|(_, s)| *s);
+    let all_regions_sound = regions.iter().all(|(_, s)| *s);
+    let sound_obstacles: Vec<Obstacle> = obstacles
+        .iter()
+        .filter(|(_, s)| *s)
+        .map(|(o, _)| o.clone())
+        .collect();
+    let obstacles: Vec<Obstacle> = obstacles.into_iter().map(|(o, _)| o).collect();
+    let regions: Vec<Region> = regions.into_iter().map(|(r, _)| r).collect();
     let full = PolygonMap {
         bounds: Rect {
             min: b.min,
@@ -834,19 +826,42 @@ fn map(c: &mut Checker, spec: &MapSpec, base: Option<&Path>) -> (Option<Map>, Op
     }
     let checkable = bounds_ok.then(|| PolygonMap {
         bounds: full.bounds,
-        obstacles: sound_obstacles
-            .iter()
-            .map(|&i| full.obstacles[i].clone())
-            .collect(),
+        obstacles: sound_obstacles,
         // Without a broken region, sound points could look outside every
         // region; check regions only when all are sound.
-        regions: if sound_regions.len() == full.regions.len() {
+        regions: if all_regions_sound {
             full.regions.clone()
         } else {
             Vec::new()
         },
     });
     (None, checkable)
+}
+
+/// Checks one obstacle or region (`key` is `"obstacles"` or `"regions"`):
+/// its polygon, its list of spaces and, with the others, its name. Returns
+/// the polygon, the spaces and whether both are sound.
+fn area(
+    c: &mut Checker,
+    map: &JsonPath,
+    key: &'static str,
+    i: usize,
+    name: &Option<String>,
+    polygon: &[Point],
+    spaces: &[String],
+) -> (Vec<Point>, Vec<SpaceId>, bool) {
+    let (kind, spaces_key) = match key {
+        "obstacles" => ("obstacle", "blocks"),
+        _ => ("region", "spaces"),
+    };
+    let path = map.key(key).index(i);
+    let item = name
+        .as_ref()
+        .map_or_else(|| format!("{kind} {i}"), |n| item_name(kind, n));
+    let polygon_ok = c.polygon(polygon, path.clone(), &item);
+    let spaces = spaces_list(c, spaces, path.key(spaces_key), &item, spaces_key);
+    let sound = polygon_ok && spaces.is_some();
+    (polygon.to_vec(), spaces.unwrap_or_default(), sound)
 }
 
 /// The spaces an obstacle blocks or a region belongs to; a space no species
