@@ -29,11 +29,11 @@ impl Point {
         (self.x - other.x).hypot(self.y - other.y)
     }
 
-    fn sub(self, other: Point) -> Point {
+    pub fn minus(self, other: Point) -> Point {
         Point::new(self.x - other.x, self.y - other.y)
     }
 
-    fn dot(self, other: Point) -> f64 {
+    pub fn dot(self, other: Point) -> f64 {
         self.x * other.x + self.y * other.y
     }
 }
@@ -64,6 +64,30 @@ pub struct Rect {
 }
 
 impl Rect {
+    /// The rectangle grown by `d` on every side.
+    pub fn expanded(&self, d: f64) -> Rect {
+        Rect {
+            min: Point::new(self.min.x - d, self.min.y - d),
+            max: Point::new(self.max.x + d, self.max.y + d),
+        }
+    }
+
+    /// The smallest rectangle holding every point (None when there is none).
+    pub fn around(points: impl IntoIterator<Item = Point>) -> Option<Rect> {
+        let mut it = points.into_iter();
+        let first = it.next()?;
+        Some(it.fold(
+            Rect {
+                min: first,
+                max: first,
+            },
+            |r, p| Rect {
+                min: Point::new(r.min.x.min(p.x), r.min.y.min(p.y)),
+                max: Point::new(r.max.x.max(p.x), r.max.y.max(p.y)),
+            },
+        ))
+    }
+
     /// Whether the disc of radius `r` around `p` lies inside the rectangle.
     pub fn contains_disc(&self, p: Point, r: f64) -> bool {
         p.x - r >= self.min.x - LENGTH_EPS
@@ -100,12 +124,12 @@ pub fn signed_area(ring: &[Point]) -> f64 {
 
 /// Distance from `p` to the segment a-b.
 pub fn point_segment_distance(p: Point, a: Point, b: Point) -> f64 {
-    let ab = b.sub(a);
+    let ab = b.minus(a);
     let len2 = ab.dot(ab);
     if len2 == 0.0 {
         return p.distance(a);
     }
-    let t = (p.sub(a).dot(ab) / len2).clamp(0.0, 1.0);
+    let t = (p.minus(a).dot(ab) / len2).clamp(0.0, 1.0);
     p.distance(Point::new(a.x + t * ab.x, a.y + t * ab.y))
 }
 
@@ -227,10 +251,10 @@ pub fn check_ring(ring: &[Point]) -> Result<(), RingDefect> {
             let adjacent_before = i == 0 && j == n - 1;
             let touch = if adjacent_after {
                 // Shared point b == c; they overlap when d lies back on a-b.
-                orient(a, b, d) == 0.0 && (d.sub(b)).dot(a.sub(b)) > 0.0
+                orient(a, b, d) == 0.0 && (d.minus(b)).dot(a.minus(b)) > 0.0
             } else if adjacent_before {
                 // Shared point a == d; overlap when c lies back on a-b.
-                orient(a, b, c) == 0.0 && (c.sub(a)).dot(b.sub(a)) > 0.0
+                orient(a, b, c) == 0.0 && (c.minus(a)).dot(b.minus(a)) > 0.0
             } else {
                 segments_intersect(a, b, c, d)
             };
@@ -246,6 +270,81 @@ pub fn check_ring(ring: &[Point]) -> Result<(), RingDefect> {
         return Err(RingDefect::ZeroArea);
     }
     Ok(())
+}
+
+/// Whether `p` lies inside the ring or on its boundary.
+pub fn ring_contains_or_touches(ring: &[Point], p: Point) -> bool {
+    ring_boundary_distance(ring, p) <= LENGTH_EPS || ring_contains(ring, p)
+}
+
+/// Distance between the segments a-b and c-d (0 when they meet).
+pub fn segment_segment_distance(a: Point, b: Point, c: Point, d: Point) -> f64 {
+    if segments_intersect(a, b, c, d) {
+        return 0.0;
+    }
+    point_segment_distance(a, c, d)
+        .min(point_segment_distance(b, c, d))
+        .min(point_segment_distance(c, a, b))
+        .min(point_segment_distance(d, a, b))
+}
+
+/// Whether a-b and c-d cross at a single point interior to both (not at an
+/// end point, not collinear).
+pub fn segments_cross(a: Point, b: Point, c: Point, d: Point) -> bool {
+    let (d1, d2) = (orient(c, d, a), orient(c, d, b));
+    let (d3, d4) = (orient(a, b, c), orient(a, b, d));
+    ((d1 > 0.0 && d2 < 0.0) || (d1 < 0.0 && d2 > 0.0))
+        && ((d3 > 0.0 && d4 < 0.0) || (d3 < 0.0 && d4 > 0.0))
+}
+
+/// Parameter t in [0, 1] of the point of a-b closest to `p`.
+pub fn project_onto_segment(p: Point, a: Point, b: Point) -> f64 {
+    let ab = b.minus(a);
+    let len2 = ab.dot(ab);
+    if len2 == 0.0 {
+        0.0
+    } else {
+        (p.minus(a).dot(ab) / len2).clamp(0.0, 1.0)
+    }
+}
+
+/// The point a + t (b - a).
+pub fn lerp(a: Point, b: Point, t: f64) -> Point {
+    Point::new(a.x + t * (b.x - a.x), a.y + t * (b.y - a.y))
+}
+
+/// Whether the segment a-b meets the rectangle (Liang-Barsky clipping).
+pub fn segment_meets_rect(a: Point, b: Point, r: &Rect) -> bool {
+    let (dx, dy) = (b.x - a.x, b.y - a.y);
+    let (mut t0, mut t1) = (0.0f64, 1.0f64);
+    for (p, q) in [
+        (-dx, a.x - r.min.x),
+        (dx, r.max.x - a.x),
+        (-dy, a.y - r.min.y),
+        (dy, r.max.y - a.y),
+    ] {
+        if p == 0.0 {
+            if q < 0.0 {
+                return false;
+            }
+        } else {
+            let t = q / p;
+            if p < 0.0 {
+                t0 = t0.max(t);
+            } else {
+                t1 = t1.min(t);
+            }
+            if t0 > t1 {
+                return false;
+            }
+        }
+    }
+    true
+}
+
+/// Length of a polyline.
+pub fn polyline_length(points: &[Point]) -> f64 {
+    points.windows(2).map(|w| w[0].distance(w[1])).sum()
 }
 
 #[cfg(test)]

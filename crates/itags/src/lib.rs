@@ -12,4 +12,5 @@
 pub mod bitset;
 pub mod domain;
 pub mod geometry;
+pub mod motion;
 pub mod problem;

@@ -164,7 +164,11 @@ fn duplicate_names() {
         let o = v["map"]["obstacles"][0].clone();
         v["map"]["obstacles"].as_array_mut().unwrap().push(o);
     });
-    expect_error(&v, "map.obstacles[1].name", &["duplicate obstacle name \"block\""]);
+    expect_error(
+        &v,
+        "map.obstacles[1].name",
+        &["duplicate obstacle name \"block\""],
+    );
 }
 
 #[test]

@@ -27,6 +27,7 @@ pub mod file;
 mod json;
 mod locate;
 mod network;
+pub mod robocup;
 mod validate;
 
 use std::path::{Path, PathBuf};
@@ -251,6 +252,8 @@ pub enum Map {
         /// Resolved against the problem file's folder.
         path: PathBuf,
         format: MapFileFormat,
+        /// What the file holds, as bounds, obstacles and regions.
+        geometry: PolygonMap,
     },
 }
 

@@ -712,15 +712,16 @@ fn map(c: &mut Checker, spec: &MapSpec, base: Option<&Path>) -> (Option<Map>, Op
             );
             ok = false;
         }
-        let map = match format {
-            Some(format) if ok => Some(Map::File {
-                file: file.clone(),
-                path: resolved,
-                format,
-            }),
-            _ => None,
-        };
-        return (map, None);
+        if let (Some(_), true) = (format, ok) {
+            c.error(
+                Diagnostic::error(
+                    path.key("file"),
+                    "loading robocup-gml maps is not implemented yet",
+                )
+                .help("describe the map inline with bounds, obstacles and regions"),
+            );
+        }
+        return (None, None);
     }
     if o.format.is_some() {
         c.error(

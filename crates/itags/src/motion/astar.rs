@@ -1,0 +1,113 @@
+//! A* whose edges are checked only when the search is about to use them.
+//!
+//! This is the search of Lazy PRM (Bohlin and Kavraki 2000) and of the lazy
+//! visibility graph: edge weights are known cheaply (lengths), validity is
+//! expensive (collision checks). An entry reached through an edge is checked
+//! when it comes off the queue; an invalid edge is dropped and the node may
+//! still be reached another way. The result is the shortest path over valid
+//! edges, whatever order the checks happened in.
+
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
+
+const NONE: usize = usize::MAX;
+
+#[derive(Clone, Copy, PartialEq)]
+struct Entry {
+    f: f64,
+    g: f64,
+    node: usize,
+    parent: usize,
+}
+
+impl Eq for Entry {}
+
+impl Ord for Entry {
+    /// Smallest f first, then smallest node, so ties break the same way
+    /// every run.
+    fn cmp(&self, other: &Self) -> Ordering {
+        other
+            .f
+            .total_cmp(&self.f)
+            .then_with(|| other.node.cmp(&self.node))
+            .then_with(|| other.parent.cmp(&self.parent))
+    }
+}
+
+impl PartialOrd for Entry {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+/// Shortest path from `start` to `goal` over nodes `0..n`.
+///
+/// `neighbours(u, out)` appends `(v, weight)` for the candidate edges of `u`;
+/// `valid(u, v)` says whether an edge may be used (called at most once per
+/// edge and search, lazily); `heuristic(v)` must never overestimate the
+/// remaining cost. Returns the nodes of the path and its cost.
+///
+/// ```
+/// use itags::motion::astar::lazy_astar;
+/// // A square 0-1-2-3 with the diagonal 0-2; the diagonal is blocked.
+/// let edges = [(0, 1, 1.0), (1, 2, 1.0), (0, 3, 1.0), (3, 2, 1.0), (0, 2, 1.4)];
+/// let (path, cost) = lazy_astar(
+///     4, 0, 2,
+///     |u, out: &mut Vec<(usize, f64)>| {
+///         for &(a, b, w) in &edges {
+///             if a == u { out.push((b, w)) } else if b == u { out.push((a, w)) }
+///         }
+///     },
+///     |u, v| (u.min(v), u.max(v)) != (0, 2),
+///     |_| 0.0,
+/// ).unwrap();
+/// assert_eq!((path, cost), (vec![0, 1, 2], 2.0));
+/// ```
+pub fn lazy_astar(
+    n: usize,
+    start: usize,
+    goal: usize,
+    mut neighbours: impl FnMut(usize, &mut Vec<(usize, f64)>),
+    mut valid: impl FnMut(usize, usize) -> bool,
+    heuristic: impl Fn(usize) -> f64,
+) -> Option<(Vec<usize>, f64)> {
+    let mut parent = vec![NONE; n];
+    let mut closed = vec![false; n];
+    let mut heap = BinaryHeap::new();
+    let mut buf = Vec::new();
+    heap.push(Entry {
+        f: heuristic(start),
+        g: 0.0,
+        node: start,
+        parent: NONE,
+    });
+    while let Some(e) = heap.pop() {
+        if closed[e.node] || (e.parent != NONE && !valid(e.parent, e.node)) {
+            continue;
+        }
+        closed[e.node] = true;
+        parent[e.node] = e.parent;
+        if e.node == goal {
+            let mut path = vec![goal];
+            while parent[*path.last().unwrap()] != NONE {
+                path.push(parent[*path.last().unwrap()]);
+            }
+            path.reverse();
+            return Some((path, e.g));
+        }
+        buf.clear();
+        neighbours(e.node, &mut buf);
+        for &(v, w) in &buf {
+            if !closed[v] {
+                let g = e.g + w;
+                heap.push(Entry {
+                    f: g + heuristic(v),
+                    g,
+                    node: v,
+                    parent: e.node,
+                });
+            }
+        }
+    }
+    None
+}

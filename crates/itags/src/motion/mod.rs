@@ -1,0 +1,300 @@
+//! The motion layer: can a robot of this species get from a to b, along
+//! which path, and how long is it.
+//!
+//! Each species moves in the free space of its (space, radius) pair; species
+//! that share both share one [`FreeSpace`] and one planner. Answers between
+//! the problem's points (failures too) are memoised in a dense symmetric
+//! table per free space, safe to share between threads.
+//!
+//! ```
+//! use itags::motion::{Motion, PlannerKind};
+//! use itags::problem::{Problem, SpeciesId, PointId};
+//! let (problem, _) = Problem::load(std::path::Path::new("../../examples/small.json")).unwrap();
+//! let motion = Motion::new(&problem, PlannerKind::Visibility);
+//! let truck = SpeciesId(0);
+//! let (a, b) = (problem.robots()[0].at.point, problem.tasks()[0].from.point);
+//! let length = motion.length(truck, a, b).unwrap();
+//! assert!(length >= problem.point(a).distance(problem.point(b)));
+//! assert_eq!(motion.length(truck, b, a).unwrap(), length, "symmetric");
+//! assert_eq!(motion.stats().hits, 1);
+//! ```
+
+pub mod astar;
+pub mod freespace;
+pub mod straight;
+pub mod visibility;
+
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::{Arc, OnceLock};
+use std::time::Instant;
+
+pub use freespace::{Corner, FreeSpace, NotFree};
+
+use crate::geometry::{polyline_length, Point};
+use crate::problem::{Map, PointId, Problem, SpeciesId};
+
+/// Why there is no path.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum MotionError {
+    #[error("the start {0} is not free: {1}")]
+    StartNotFree(Point, NotFree),
+    #[error("the goal {0} is not free: {1}")]
+    GoalNotFree(Point, NotFree),
+    #[error("the goal cannot be reached from the start")]
+    Unreachable,
+    #[error("the straight line is blocked")]
+    Blocked,
+}
+
+/// A motion planner for one free space. Implementations must be
+/// deterministic: the same query gives the same path whatever was asked
+/// before and on whichever thread.
+pub trait SpacePlanner: Send + Sync {
+    /// A collision-free polyline from `from` to `to` (a single point when
+    /// they are equal).
+    fn plan(&self, from: Point, to: Point) -> Result<Vec<Point>, MotionError>;
+}
+
+/// The planners that can be chosen by name.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PlannerKind {
+    Straight,
+    Visibility,
+}
+
+impl PlannerKind {
+    pub const NAMES: &'static [&'static str] = &["straight", "visibility"];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            PlannerKind::Straight => "straight",
+            PlannerKind::Visibility => "visibility",
+        }
+    }
+
+    fn build(self, space: Arc<FreeSpace>) -> Box<dyn SpacePlanner> {
+        match self {
+            PlannerKind::Straight => Box::new(straight::Straight::new(space)),
+            PlannerKind::Visibility => Box::new(visibility::Visibility::new(space)),
+        }
+    }
+}
+
+impl std::str::FromStr for PlannerKind {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "straight" => Ok(PlannerKind::Straight),
+            "visibility" => Ok(PlannerKind::Visibility),
+            "lazy-prm" => {
+                Err("planner \"lazy-prm\" is not implemented yet; use visibility".to_string())
+            }
+            _ => Err(format!(
+                "unknown planner \"{s}\"; known: {}",
+                PlannerKind::NAMES.join(", ")
+            )),
+        }
+    }
+}
+
+/// Checks both ends; `Some(path)` when no search is needed (equal points or
+/// a free straight segment).
+pub(crate) fn endpoints(
+    space: &FreeSpace,
+    from: Point,
+    to: Point,
+) -> Result<Option<Vec<Point>>, MotionError> {
+    space
+        .check_point(from)
+        .map_err(|e| MotionError::StartNotFree(from, e))?;
+    space
+        .check_point(to)
+        .map_err(|e| MotionError::GoalNotFree(to, e))?;
+    if from == to {
+        return Ok(Some(vec![from]));
+    }
+    Ok(space.segment_free(from, to).then(|| vec![from, to]))
+}
+
+/// A memoised answer: the path from the lower point id to the higher.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Route {
+    pub length: f64,
+    pub path: Arc<[Point]>,
+}
+
+type Answer = Result<Route, MotionError>;
+
+struct SpaceEntry {
+    space: Arc<FreeSpace>,
+    planner: Box<dyn SpacePlanner>,
+    /// Triangular table over point pairs (i <= j).
+    memo: Vec<OnceLock<Answer>>,
+}
+
+/// Counters of the motion layer, for a solution's stats.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct MotionStats {
+    pub queries: u64,
+    pub hits: u64,
+    /// Seconds spent planning (cache misses only).
+    pub planning_seconds: f64,
+    pub free_spaces: usize,
+}
+
+/// The motion layer of one problem. `Sync`: share it between threads.
+pub struct Motion {
+    points: Vec<Point>,
+    species_space: Vec<usize>,
+    spaces: Vec<SpaceEntry>,
+    queries: AtomicU64,
+    hits: AtomicU64,
+    planning_nanos: AtomicU64,
+}
+
+/// The free space of every distinct (space, radius) pair of the problem's
+/// species, and which pair each species uses.
+pub fn free_spaces(problem: &Problem) -> (Vec<Arc<FreeSpace>>, Vec<usize>) {
+    let mut keys: Vec<(usize, u64)> = Vec::new();
+    let mut spaces = Vec::new();
+    let mut species_space = Vec::new();
+    for s in problem.species() {
+        let key = (s.space.index(), s.radius.to_bits());
+        let i = keys.iter().position(|k| *k == key).unwrap_or_else(|| {
+            keys.push(key);
+            spaces.push(Arc::new(build_space(problem, s.space.index(), s.radius)));
+            keys.len() - 1
+        });
+        species_space.push(i);
+    }
+    (spaces, species_space)
+}
+
+fn build_space(problem: &Problem, space: usize, radius: f64) -> FreeSpace {
+    let m = match problem.map() {
+        Map::Open => return FreeSpace::open(radius),
+        Map::Polygons(m) => m,
+        Map::File { geometry, .. } => geometry,
+    };
+    let of_space = |spaces: &[crate::problem::SpaceId]| spaces.iter().any(|s| s.index() == space);
+    FreeSpace::new(
+        Some(m.bounds),
+        m.obstacles
+            .iter()
+            .filter(|o| of_space(&o.blocks))
+            .map(|o| o.polygon.clone())
+            .collect(),
+        m.regions
+            .iter()
+            .filter(|r| of_space(&r.spaces))
+            .map(|r| r.polygon.clone())
+            .collect(),
+        radius,
+    )
+}
+
+impl Motion {
+    /// Builds the free spaces of the problem's species (planner structures
+    /// such as visibility graphs are built on first use).
+    pub fn new(problem: &Problem, planner: PlannerKind) -> Motion {
+        let (spaces, species_space) = free_spaces(problem);
+        let n = problem.points().len();
+        Motion {
+            points: problem.points().to_vec(),
+            species_space,
+            spaces: spaces
+                .into_iter()
+                .map(|space| SpaceEntry {
+                    planner: planner.build(space.clone()),
+                    space,
+                    memo: (0..n * (n + 1) / 2).map(|_| OnceLock::new()).collect(),
+                })
+                .collect(),
+            queries: AtomicU64::new(0),
+            hits: AtomicU64::new(0),
+            planning_nanos: AtomicU64::new(0),
+        }
+    }
+
+    /// The free space a species moves in.
+    pub fn free_space(&self, species: SpeciesId) -> &FreeSpace {
+        &self.spaces[self.species_space[species.index()]].space
+    }
+
+    fn answer(&self, species: SpeciesId, a: PointId, b: PointId) -> &Answer {
+        self.queries.fetch_add(1, Ordering::Relaxed);
+        let entry = &self.spaces[self.species_space[species.index()]];
+        let (i, j) = (a.index().min(b.index()), a.index().max(b.index()));
+        let n = self.points.len();
+        let slot = &entry.memo[i * n - i * (i + 1) / 2 + j];
+        if let Some(answer) = slot.get() {
+            self.hits.fetch_add(1, Ordering::Relaxed);
+            return answer;
+        }
+        slot.get_or_init(|| {
+            let t = Instant::now();
+            let answer = entry
+                .planner
+                .plan(self.points[i], self.points[j])
+                .map(|path| Route {
+                    length: polyline_length(&path),
+                    path: path.into(),
+                });
+            self.planning_nanos
+                .fetch_add(t.elapsed().as_nanos() as u64, Ordering::Relaxed);
+            answer
+        })
+    }
+
+    /// Length of the path between two of the problem's points.
+    pub fn length(
+        &self,
+        species: SpeciesId,
+        from: PointId,
+        to: PointId,
+    ) -> Result<f64, MotionError> {
+        self.answer(species, from, to)
+            .as_ref()
+            .map(|r| r.length)
+            .map_err(Clone::clone)
+    }
+
+    /// The path between two of the problem's points, from `from` to `to`.
+    pub fn path(
+        &self,
+        species: SpeciesId,
+        from: PointId,
+        to: PointId,
+    ) -> Result<Vec<Point>, MotionError> {
+        let route = self
+            .answer(species, from, to)
+            .as_ref()
+            .map_err(Clone::clone)?;
+        let mut path = route.path.to_vec();
+        if from.index() > to.index() {
+            path.reverse();
+        }
+        Ok(path)
+    }
+
+    /// A path between arbitrary points (not memoised).
+    pub fn plan(
+        &self,
+        species: SpeciesId,
+        from: Point,
+        to: Point,
+    ) -> Result<Vec<Point>, MotionError> {
+        self.spaces[self.species_space[species.index()]]
+            .planner
+            .plan(from, to)
+    }
+
+    pub fn stats(&self) -> MotionStats {
+        MotionStats {
+            queries: self.queries.load(Ordering::Relaxed),
+            hits: self.hits.load(Ordering::Relaxed),
+            planning_seconds: self.planning_nanos.load(Ordering::Relaxed) as f64 * 1e-9,
+            free_spaces: self.spaces.len(),
+        }
+    }
+}

@@ -1,0 +1,24 @@
+//! Straight lines: the path is the segment itself, or an error when the
+//! segment is blocked. Right for open maps, and a cheap first try elsewhere.
+
+use std::sync::Arc;
+
+use super::freespace::FreeSpace;
+use super::{endpoints, MotionError, SpacePlanner};
+use crate::geometry::Point;
+
+pub struct Straight {
+    space: Arc<FreeSpace>,
+}
+
+impl Straight {
+    pub fn new(space: Arc<FreeSpace>) -> Straight {
+        Straight { space }
+    }
+}
+
+impl SpacePlanner for Straight {
+    fn plan(&self, from: Point, to: Point) -> Result<Vec<Point>, MotionError> {
+        endpoints(&self.space, from, to)?.ok_or(MotionError::Blocked)
+    }
+}
