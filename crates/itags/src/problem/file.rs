@@ -56,6 +56,10 @@ pub struct MapObject {
     pub file: Option<String>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub format: Option<String>,
+    /// Multiplies every coordinate of a map file (RoboCup maps are often in
+    /// millimetres: 0.001). Default 1.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub scale: Option<f64>,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

@@ -163,6 +163,8 @@ impl Task {
 pub struct Place {
     pub name: String,
     pub point: PointId,
+    /// Defined by the map file's scenario rather than the problem file.
+    pub from_map: bool,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -252,6 +254,8 @@ pub enum Map {
         /// Resolved against the problem file's folder.
         path: PathBuf,
         format: MapFileFormat,
+        /// As written (default 1).
+        scale: Option<f64>,
         /// What the file holds, as bounds, obstacles and regions.
         geometry: PolygonMap,
     },

@@ -416,32 +416,46 @@ pub(super) fn validate(file: &ProblemFile, base: Option<&Path>) -> Result<Valida
             .map(|(i, s)| (root().key("species").index(i).key("name"), s.name.as_str())),
         &mut c.diags,
     );
-    let (map, polygons) = map(&mut c, &file.map, base);
+    let (map, polygons, map_places) = map(&mut c, &file.map, base);
     let bounds = polygons.as_ref().map(|p| p.bounds);
 
     // Places, then every point that refers to them.
+    // The problem's own places, then those of the map file it does not
+    // redefine.
+    let map_places: Vec<(String, Point)> = map_places
+        .into_iter()
+        .filter(|(n, _)| !file.places.0.iter().any(|(m, _)| m == n))
+        .collect();
+    let all_places: Vec<(JsonPath, &str, Point, bool)> = file
+        .places
+        .0
+        .iter()
+        .enumerate()
+        .map(|(i, (n, p))| (root().key("places").member(i, n), n.as_str(), *p, false))
+        .chain(
+            map_places
+                .iter()
+                .map(|(n, p)| (root().key("map").key("file"), n.as_str(), *p, true)),
+        )
+        .collect();
     let place_names = Names::build(
         "place",
-        file.places
-            .0
-            .iter()
-            .enumerate()
-            .map(|(i, (n, _))| (root().key("places").member(i, n), n.as_str())),
+        all_places.iter().map(|(path, n, _, _)| (path.clone(), *n)),
         &mut c.diags,
     );
     let mut places = Vec::new();
-    for (i, (name, p)) in file.places.0.iter().enumerate() {
-        let path = root().key("places").member(i, name);
+    for (i, (path, name, p, from_map)) in all_places.iter().enumerate() {
         let item = item_name("place", name);
-        if check_point(&mut c, *p, bounds, &path, &item) && place_names.get(name) == Some(i) {
+        if check_point(&mut c, *p, bounds, path, &item) && place_names.get(name) == Some(i) {
             let point = c.point_id(*p);
             places.push(Place {
-                name: name.clone(),
+                name: name.to_string(),
                 point,
+                from_map: *from_map,
             });
         }
     }
-    let place_ok = places.len() == file.places.0.len();
+    let place_ok = places.len() == all_places.len();
     let resolve_site =
         |c: &mut Checker, spec: &PointSpec, path: JsonPath, item: &str| -> Option<Site> {
             match spec {
@@ -660,10 +674,10 @@ fn check_point(
 /// The map, when it has no errors, and the part of an inline map that is
 /// sound enough to check points against (valid bounds, valid obstacles and
 /// regions) even when other parts have errors.
-fn map(c: &mut Checker, spec: &MapSpec, base: Option<&Path>) -> (Option<Map>, Option<PolygonMap>) {
+fn map(c: &mut Checker, spec: &MapSpec, base: Option<&Path>) -> MapOutcome {
     let path = root().key("map");
     let o: &MapObject = match spec {
-        MapSpec::Open => return (Some(Map::Open), None),
+        MapSpec::Open => return (Some(Map::Open), None, Vec::new()),
         MapSpec::Object(o) => o,
     };
     if let Some(file) = &o.file {
@@ -701,8 +715,19 @@ fn map(c: &mut Checker, spec: &MapSpec, base: Option<&Path>) -> (Option<Map>, Op
                 None
             }
         };
+        let scale = o.scale.unwrap_or(1.0);
+        if !(scale.is_finite() && scale > 0.0) {
+            c.error(
+                Diagnostic::error(
+                    path.key("scale"),
+                    format!("scale is {scale}; it must be greater than 0"),
+                )
+                .help("scale multiplies the map file's coordinates, e.g. 0.001 for millimetres"),
+            );
+            ok = false;
+        }
         let resolved = base.map_or_else(|| Path::new(file).to_path_buf(), |b| b.join(file));
-        if base.is_some() && !resolved.is_file() {
+        if !resolved.is_file() {
             c.error(
                 Diagnostic::error(
                     path.key("file"),
@@ -712,16 +737,52 @@ fn map(c: &mut Checker, spec: &MapSpec, base: Option<&Path>) -> (Option<Map>, Op
             );
             ok = false;
         }
-        if let (Some(_), true) = (format, ok) {
-            c.error(
-                Diagnostic::error(
-                    path.key("file"),
-                    "loading robocup-gml maps is not implemented yet",
-                )
-                .help("describe the map inline with bounds, obstacles and regions"),
-            );
-        }
-        return (None, None);
+        let Some(format) = format.filter(|_| ok) else {
+            return (None, None, Vec::new());
+        };
+        let loaded = match format {
+            MapFileFormat::RobocupGml => super::robocup::load(&resolved, scale),
+        };
+        let m = match loaded {
+            Ok(m) => m,
+            Err(e) => {
+                c.error(
+                    Diagnostic::error(path.key("file"), format!("cannot load the map: {e}"))
+                        .help("fix the map file or refer to another one"),
+                );
+                return (None, None, Vec::new());
+            }
+        };
+        let ground = c.space("ground");
+        let geometry = PolygonMap {
+            bounds: m.bounds,
+            obstacles: m
+                .buildings
+                .into_iter()
+                .map(|b| Obstacle {
+                    name: Some(format!("building-{}", b.id)),
+                    polygon: b.polygon,
+                    blocks: vec![ground],
+                })
+                .collect(),
+            regions: m
+                .roads
+                .into_iter()
+                .map(|r| Region {
+                    name: Some(format!("road-{}", r.id)),
+                    polygon: r.polygon,
+                    spaces: vec![ground],
+                })
+                .collect(),
+        };
+        let map = Map::File {
+            file: file.clone(),
+            path: resolved,
+            format,
+            scale: o.scale,
+            geometry: geometry.clone(),
+        };
+        return (Some(map), Some(geometry), m.places);
     }
     if o.format.is_some() {
         c.error(
@@ -735,7 +796,7 @@ fn map(c: &mut Checker, spec: &MapSpec, base: Option<&Path>) -> (Option<Map>, Op
                 "add \"bounds\": {\"min\": [x, y], \"max\": [x, y]}, or use \"map\": \"open\"",
             ),
         );
-        return (None, None);
+        return (None, None, Vec::new());
     };
     let bounds_ok =
         b.min.is_finite() && b.max.is_finite() && b.min.x < b.max.x && b.min.y < b.max.y;
@@ -823,7 +884,7 @@ fn map(c: &mut Checker, spec: &MapSpec, base: Option<&Path>) -> (Option<Map>, Op
         regions,
     };
     if ok {
-        return (Some(Map::Polygons(full.clone())), Some(full));
+        return (Some(Map::Polygons(full.clone())), Some(full), Vec::new());
     }
     let checkable = bounds_ok.then(|| PolygonMap {
         bounds: full.bounds,
@@ -836,8 +897,12 @@ fn map(c: &mut Checker, spec: &MapSpec, base: Option<&Path>) -> (Option<Map>, Op
             Vec::new()
         },
     });
-    (None, checkable)
+    (None, checkable, Vec::new())
 }
+
+/// The map when it has no errors; the part of it sound enough to check
+/// points against; places that a map file defines.
+type MapOutcome = (Option<Map>, Option<PolygonMap>, Vec<(String, Point)>);
 
 /// Checks one obstacle or region (`key` is `"obstacles"` or `"regions"`):
 /// its polygon, its list of spaces and, with the others, its name. Returns
@@ -1291,10 +1356,17 @@ pub(super) fn to_file(p: &Problem) -> ProblemFile {
                 .collect(),
             file: None,
             format: None,
+            scale: None,
         }),
-        Map::File { file, format, .. } => MapSpec::Object(MapObject {
+        Map::File {
+            file,
+            format,
+            scale,
+            ..
+        } => MapSpec::Object(MapObject {
             file: Some(file.clone()),
             format: Some(format.name().to_string()),
+            scale: *scale,
             ..MapObject::default()
         }),
     };
@@ -1313,6 +1385,7 @@ pub(super) fn to_file(p: &Problem) -> ProblemFile {
         places: Entries(
             p.places
                 .iter()
+                .filter(|pl| !pl.from_map)
                 .map(|pl| (pl.name.clone(), p.point(pl.point)))
                 .collect(),
         ),
