@@ -5,12 +5,15 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
-use itags::problem::{render, Problem};
+use itags::geometry::{polyline_length, Point};
+use itags::motion::{Motion, PlannerKind};
+use itags::problem::{render, to_pretty_json, Problem, SpeciesId};
 
 /// Exit status when every input was fine.
 const EXIT_OK: u8 = 0;
-/// Exit status when some input was invalid.
+/// Exit status when some input was invalid, or there is no answer (no path).
 const EXIT_INVALID: u8 = 1;
+// Usage errors exit with 2 (clap's convention).
 
 #[derive(Parser)]
 #[command(
@@ -35,13 +38,122 @@ enum Command {
         #[arg(short, long)]
         quiet: bool,
     },
+    /// Plan one motion: print the path's length and polyline as JSON.
+    /// Exit status 0 with a path, 1 without one.
+    Path {
+        /// The problem file whose map and species to use.
+        problem: PathBuf,
+        /// Species name.
+        #[arg(long)]
+        species: String,
+        /// Start: `X,Y` or a place name.
+        #[arg(long, allow_hyphen_values = true)]
+        from: String,
+        /// Goal: `X,Y` or a place name.
+        #[arg(long, allow_hyphen_values = true)]
+        to: String,
+        /// lazy-prm, visibility or straight (default: the problem's solver
+        /// options, else visibility).
+        #[arg(long)]
+        planner: Option<String>,
+        /// Seed of sampling planners (default: the problem's, else 0).
+        #[arg(long)]
+        seed: Option<u64>,
+    },
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
         Command::Validate { files, quiet } => validate(&files, quiet),
+        Command::Path {
+            problem,
+            species,
+            from,
+            to,
+            planner,
+            seed,
+        } => path(&problem, &species, &from, &to, planner, seed),
     }
+}
+
+/// Loads a problem, printing its errors (and nothing else) when invalid.
+fn load(path: &std::path::Path) -> Option<Problem> {
+    match Problem::load(path) {
+        Ok((problem, _)) => Some(problem),
+        Err(report) => {
+            eprint!("{}", report.render(Some(&path.display().to_string())));
+            None
+        }
+    }
+}
+
+fn path(
+    file: &std::path::Path,
+    species: &str,
+    from: &str,
+    to: &str,
+    planner: Option<String>,
+    seed: Option<u64>,
+) -> ExitCode {
+    let fail = |msg: String| {
+        eprintln!("error: {msg}");
+        ExitCode::from(EXIT_INVALID)
+    };
+    let Some(problem) = load(file) else {
+        return ExitCode::from(EXIT_INVALID);
+    };
+    let Some(sid) = problem.species().iter().position(|s| s.name == species) else {
+        let known: Vec<&str> = problem.species().iter().map(|s| s.name.as_str()).collect();
+        return fail(format!(
+            "unknown species \"{species}\"; known species: {}",
+            known.join(", ")
+        ));
+    };
+    let point = |text: &str| -> Result<Point, String> {
+        if let Some(place) = problem.places().iter().find(|p| p.name == text) {
+            return Ok(problem.point(place.point));
+        }
+        let parsed: Option<Vec<f64>> = text.split(',').map(|v| v.trim().parse().ok()).collect();
+        match parsed.as_deref() {
+            Some(&[x, y]) if x.is_finite() && y.is_finite() => Ok(Point::new(x, y)),
+            _ => Err(format!(
+                "\"{text}\" is neither X,Y nor a place of the problem"
+            )),
+        }
+    };
+    let (a, b) = match (point(from), point(to)) {
+        (Ok(a), Ok(b)) => (a, b),
+        (Err(e), _) | (_, Err(e)) => return fail(e),
+    };
+    let defaults = problem.solver_defaults();
+    let name = planner
+        .or(defaults.planner.clone())
+        .unwrap_or_else(|| "visibility".to_string());
+    let kind: PlannerKind = match name.parse() {
+        Ok(k) => k,
+        Err(e) => return fail(e),
+    };
+    let motion = Motion::new(&problem, kind, seed.or(defaults.seed).unwrap_or(0));
+    let result = motion.plan(SpeciesId::from(sid), a, b);
+    let mut out = serde_json::json!({
+        "species": species, "planner": kind.name(), "from": a, "to": b,
+    });
+    let code = match &result {
+        Ok(path) => {
+            out["status"] = "ok".into();
+            out["length"] = polyline_length(path).into();
+            out["path"] = serde_json::to_value(path).expect("points serialise");
+            EXIT_OK
+        }
+        Err(e) => {
+            out["status"] = e.kind().into();
+            out["message"] = motion.explain(SpeciesId::from(sid), e).into();
+            EXIT_INVALID
+        }
+    };
+    print!("{}", to_pretty_json(&out));
+    ExitCode::from(code)
 }
 
 fn validate(files: &[PathBuf], quiet: bool) -> ExitCode {

@@ -75,3 +75,91 @@ fn usage_errors_exit_with_2() {
     let out = itags().arg("validate").output().unwrap();
     assert_eq!(out.status.code(), Some(2));
 }
+
+#[test]
+fn path_prints_length_and_polyline_as_json() {
+    let small = examples().join("small.json");
+    let out = itags()
+        .args([
+            "path",
+            small.to_str().unwrap(),
+            "--species",
+            "firetruck",
+            "--from",
+            "depot",
+            "--to",
+            "hospital",
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["status"], "ok");
+    // depot (12, 138) to hospital (185, 140): a free straight line.
+    let expected = (173f64.powi(2) + 2f64.powi(2)).sqrt();
+    assert!(
+        (v["length"].as_f64().unwrap() - expected).abs() < 1e-9,
+        "{v}"
+    );
+    assert_eq!(
+        v["path"],
+        serde_json::json!([[12.0, 138.0], [185.0, 140.0]])
+    );
+
+    // Inside a building: no path, exit 1, the building named.
+    let out = itags()
+        .args([
+            "path",
+            small.to_str().unwrap(),
+            "--species",
+            "firetruck",
+            "--from",
+            "45,45",
+            "--to",
+            "hospital",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["status"], "start-not-free");
+    assert!(
+        v["message"].as_str().unwrap().contains("\"town-hall\""),
+        "{v}"
+    );
+
+    // Bad arguments are named.
+    let out = itags()
+        .args([
+            "path",
+            small.to_str().unwrap(),
+            "--species",
+            "tank",
+            "--from",
+            "1,1",
+            "--to",
+            "2,2",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("unknown species \"tank\""));
+    let out = itags()
+        .args([
+            "path",
+            small.to_str().unwrap(),
+            "--species",
+            "drone",
+            "--from",
+            "1;1",
+            "--to",
+            "2,2",
+        ])
+        .output()
+        .unwrap();
+    assert!(String::from_utf8_lossy(&out.stderr).contains("\"1;1\" is neither X,Y nor a place"));
+}

@@ -56,7 +56,7 @@ fn scenario_places_are_usable_and_ground_paths_stay_on_roads() {
         "{names:?}"
     );
 
-    let motion = Motion::new(&problem, PlannerKind::Visibility);
+    let motion = Motion::new(&problem, PlannerKind::Visibility, 0);
     let task = &problem.tasks()[0];
     let start = problem.robots()[0].at.point;
     for (a, b) in [

@@ -95,7 +95,7 @@ fn air_flies_over_what_ground_goes_around() {
       "tasks": [{"name": "x", "requires": {"t": 1}, "duration": 0, "from": [8, 5]}]
     }"#;
     let (problem, _) = Problem::parse(text, None).unwrap();
-    let motion = Motion::new(&problem, PlannerKind::Visibility);
+    let motion = Motion::new(&problem, PlannerKind::Visibility, 0);
     let (a, b) = (problem.robots()[0].at.point, problem.tasks()[0].from.point);
     let ground = motion.length(SpeciesId(0), a, b).unwrap();
     let air = motion.length(SpeciesId(1), a, b).unwrap();
@@ -184,7 +184,7 @@ fn memo_is_symmetric_and_counts_hits_and_failures() {
         "/../../examples/small.json"
     )))
     .unwrap();
-    let motion = Motion::new(&problem, PlannerKind::Visibility);
+    let motion = Motion::new(&problem, PlannerKind::Visibility, 0);
     let s = SpeciesId(0);
     let (a, b) = (problem.robots()[0].at.point, problem.tasks()[1].from.point);
     let forward = motion.path(s, a, b).unwrap();
@@ -347,4 +347,170 @@ proptest! {
             }
         }
     }
+}
+
+fn lazy_prm(space: FreeSpace, seed: u64) -> itags::motion::lazy_prm::LazyPrm {
+    let area = space.bounds().unwrap();
+    itags::motion::lazy_prm::LazyPrm::new(Arc::new(space), Default::default(), seed, area)
+}
+
+#[test]
+fn planner_names_match_what_validation_accepts() {
+    let mut a = PlannerKind::NAMES.to_vec();
+    let mut b = itags::problem::PLANNERS.to_vec();
+    a.sort();
+    b.sort();
+    assert_eq!(a, b);
+    for name in PlannerKind::NAMES {
+        assert_eq!(name.parse::<PlannerKind>().unwrap().name(), *name);
+    }
+    assert!("rrt".parse::<PlannerKind>().is_err());
+}
+
+#[test]
+fn lazy_prm_goes_around_and_gives_up_on_an_enclosed_goal() {
+    let v = lazy_prm(
+        FreeSpace::new(
+            bounds(10.0, 10.0),
+            vec![rect(4.0, 4.0, 6.0, 6.0)],
+            vec![],
+            0.0,
+        ),
+        1,
+    );
+    let path = v.plan(p(2.0, 5.0), p(8.0, 5.0)).unwrap();
+    let len = polyline_length(&path);
+    // Never shorter than the exact 2 + 2 sqrt(5), and close after shortcutting.
+    assert!(
+        len >= 2.0 + 2.0 * 5f64.sqrt() - 1e-9 && len < 1.15 * (2.0 + 2.0 * 5f64.sqrt()),
+        "{len}"
+    );
+    let walls = vec![
+        rect(3.0, 3.0, 7.0, 4.0),
+        rect(3.0, 6.0, 7.0, 7.0),
+        rect(3.0, 4.0, 4.0, 6.0),
+        rect(6.0, 4.0, 7.0, 6.0),
+    ];
+    let v = lazy_prm(FreeSpace::new(bounds(10.0, 10.0), walls, vec![], 0.2), 1);
+    match v.plan(p(1.0, 1.0), p(5.0, 5.0)) {
+        Err(MotionError::NotFound { nodes }) => assert_eq!(nodes, 16_000),
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn lazy_prm_answers_do_not_depend_on_query_order() {
+    let space = || {
+        FreeSpace::new(
+            bounds(20.0, 10.0),
+            vec![
+                rect(9.0, 0.0, 11.0, 4.0),
+                rect(9.0, 6.0, 11.0, 10.0),
+                rect(3.0, 2.0, 5.0, 8.0),
+            ],
+            vec![],
+            0.3,
+        )
+    };
+    let queries = [
+        (p(1.0, 1.0), p(19.0, 9.0)),
+        (p(1.0, 9.0), p(19.0, 1.0)),
+        (p(6.0, 5.0), p(15.0, 5.0)),
+    ];
+    let first = lazy_prm(space(), 7);
+    let forward: Vec<_> = queries
+        .iter()
+        .map(|&(a, b)| first.plan(a, b).unwrap())
+        .collect();
+    let second = lazy_prm(space(), 7);
+    let backward: Vec<_> = queries
+        .iter()
+        .rev()
+        .map(|&(a, b)| second.plan(a, b).unwrap())
+        .collect();
+    assert_eq!(forward, backward.into_iter().rev().collect::<Vec<_>>());
+}
+
+/// On many random maps, lazy-prm paths are free and their lengths are close
+/// to the exact visibility lengths (the issue asks: within 15% on the median).
+#[test]
+fn lazy_prm_lengths_are_close_to_visibility_on_the_median() {
+    let mut ratios = Vec::new();
+    // Only the queries where the exact path bends (no straight line).
+    let mut bending = Vec::new();
+    let mut not_found = 0;
+    for seed in 0..30u64 {
+        let file = RandomProblem {
+            robots: 3,
+            tasks: 4,
+            cells: 6,
+            building_density: 0.35,
+            ..RandomProblem::default()
+        }
+        .generate(seed);
+        let (problem, _) = Problem::from_file(&file, None).unwrap();
+        let Map::Polygons(map) = problem.map() else {
+            unreachable!()
+        };
+        let ground: Vec<Vec<Point>> = map
+            .obstacles
+            .iter()
+            .filter(|o| {
+                o.blocks
+                    .iter()
+                    .any(|s| problem.spaces()[s.index()] == "ground")
+            })
+            .map(|o| o.polygon.clone())
+            .collect();
+        let radius = [0.0, 0.5, 1.5][seed as usize % 3];
+        let space = Arc::new(FreeSpace::new(
+            Some(map.bounds),
+            ground.clone(),
+            vec![],
+            radius,
+        ));
+        let vis = Visibility::new(space.clone());
+        let prm =
+            itags::motion::lazy_prm::LazyPrm::new(space, Default::default(), seed, map.bounds);
+        let points = problem.points();
+        for (i, &a) in points.iter().enumerate() {
+            for &b in &points[i + 1..] {
+                match (vis.plan(a, b), prm.plan(a, b)) {
+                    (Ok(v), Ok(l)) => {
+                        assert_path_free(&l, a, b, &ground, map.bounds, radius);
+                        let (lv, ll) = (polyline_length(&v), polyline_length(&l));
+                        assert!(
+                            ll >= lv - 1e-6 || radius > 0.0,
+                            "lazy-prm {ll} shorter than exact {lv}"
+                        );
+                        ratios.push(if lv > 0.0 { ll / lv } else { 1.0 });
+                        if v.len() > 2 {
+                            bending.push(ll / lv);
+                        }
+                    }
+                    (Err(MotionError::Unreachable), Err(MotionError::NotFound { .. })) => {}
+                    (Ok(_), Err(MotionError::NotFound { .. })) => not_found += 1,
+                    (v, l) => panic!("visibility {v:?}, lazy-prm {l:?}"),
+                }
+            }
+        }
+    }
+    ratios.sort_by(f64::total_cmp);
+    let median = ratios[ratios.len() / 2];
+    let worst = ratios[ratios.len() - 1];
+    eprintln!("lazy-prm / visibility over {} queries: median {median:.4}, 90% {:.4}, worst {worst:.4}; not found {not_found}", ratios.len(), ratios[ratios.len() * 9 / 10]);
+    bending.sort_by(f64::total_cmp);
+    let bent = bending[bending.len() / 2];
+    eprintln!(
+        "  where the exact path bends ({} queries): median {bent:.4}",
+        bending.len()
+    );
+    assert!(
+        median <= 1.15 && bent <= 1.15,
+        "median ratio {median}, bending {bent}"
+    );
+    assert!(
+        not_found * 20 <= ratios.len(),
+        "lazy-prm missed {not_found} reachable goals"
+    );
 }

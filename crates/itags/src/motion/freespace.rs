@@ -158,6 +158,7 @@ pub struct FreeSpace {
     obstacle_boxes: RTree<Boxed>,
     region_boxes: RTree<Boxed>,
     corners: Vec<Corner>,
+    obstacle_names: Vec<String>,
 }
 
 fn boxes(rings: &[Vec<Point>]) -> RTree<Boxed> {
@@ -216,9 +217,28 @@ impl FreeSpace {
             regions,
             walls: tree,
             corners: Vec::new(),
+            obstacle_names: Vec::new(),
         };
         space.corners = space.find_corners(&walls);
         space
+    }
+
+    /// Names the obstacles (in the order given to [`FreeSpace::new`]), for
+    /// messages.
+    pub fn with_obstacle_names(mut self, names: Vec<String>) -> FreeSpace {
+        self.obstacle_names = names;
+        self
+    }
+
+    /// Why a point is not free, in words, with obstacle names when known.
+    pub fn explain(&self, why: &NotFree) -> String {
+        match why {
+            NotFree::InObstacle(i) => match self.obstacle_names.get(*i) {
+                Some(name) => format!("inside obstacle \"{name}\""),
+                None => why.to_string(),
+            },
+            _ => why.to_string(),
+        }
     }
 
     /// Unbounded, no obstacles.

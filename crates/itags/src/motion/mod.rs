@@ -10,7 +10,7 @@
 //! use itags::motion::{Motion, PlannerKind};
 //! use itags::problem::{Problem, SpeciesId, PointId};
 //! let (problem, _) = Problem::load(std::path::Path::new("../../examples/small.json")).unwrap();
-//! let motion = Motion::new(&problem, PlannerKind::Visibility);
+//! let motion = Motion::new(&problem, PlannerKind::Visibility, 0);
 //! let truck = SpeciesId(0);
 //! let (a, b) = (problem.robots()[0].at.point, problem.tasks()[0].from.point);
 //! let length = motion.length(truck, a, b).unwrap();
@@ -21,6 +21,7 @@
 
 pub mod astar;
 pub mod freespace;
+pub mod lazy_prm;
 pub mod straight;
 pub mod visibility;
 
@@ -30,7 +31,7 @@ use std::time::Instant;
 
 pub use freespace::{Corner, FreeSpace, NotFree};
 
-use crate::geometry::{polyline_length, Point};
+use crate::geometry::{polyline_length, Point, Rect};
 use crate::problem::{Map, PointId, Problem, SpeciesId};
 
 /// Why there is no path.
@@ -44,6 +45,23 @@ pub enum MotionError {
     Unreachable,
     #[error("the straight line is blocked")]
     Blocked,
+    /// A sampling planner gave up: the goal may be unreachable, or the way
+    /// too narrow for the samples.
+    #[error("no path found in a roadmap of {nodes} nodes (the goal may be unreachable, or the way too narrow for sampling; the visibility planner is exact)")]
+    NotFound { nodes: usize },
+}
+
+impl MotionError {
+    /// A short stable name, for machine-readable output.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            MotionError::StartNotFree(..) => "start-not-free",
+            MotionError::GoalNotFree(..) => "goal-not-free",
+            MotionError::Unreachable => "unreachable",
+            MotionError::Blocked => "blocked",
+            MotionError::NotFound { .. } => "not-found",
+        }
+    }
 }
 
 /// A motion planner for one free space. Implementations must be
@@ -60,22 +78,32 @@ pub trait SpacePlanner: Send + Sync {
 pub enum PlannerKind {
     Straight,
     Visibility,
+    LazyPrm,
 }
 
 impl PlannerKind {
-    pub const NAMES: &'static [&'static str] = &["straight", "visibility"];
+    pub const NAMES: &'static [&'static str] = &["lazy-prm", "visibility", "straight"];
 
     pub fn name(self) -> &'static str {
         match self {
             PlannerKind::Straight => "straight",
             PlannerKind::Visibility => "visibility",
+            PlannerKind::LazyPrm => "lazy-prm",
         }
     }
 
-    fn build(self, space: Arc<FreeSpace>) -> Box<dyn SpacePlanner> {
+    /// The planner for one free space; `seed` seeds sampling planners,
+    /// `area` bounds their sampling where the space is unbounded.
+    pub fn build(self, space: Arc<FreeSpace>, seed: u64, area: Rect) -> Box<dyn SpacePlanner> {
         match self {
             PlannerKind::Straight => Box::new(straight::Straight::new(space)),
             PlannerKind::Visibility => Box::new(visibility::Visibility::new(space)),
+            PlannerKind::LazyPrm => Box::new(lazy_prm::LazyPrm::new(
+                space,
+                lazy_prm::LazyPrmOptions::default(),
+                seed,
+                area,
+            )),
         }
     }
 }
@@ -86,9 +114,7 @@ impl std::str::FromStr for PlannerKind {
         match s {
             "straight" => Ok(PlannerKind::Straight),
             "visibility" => Ok(PlannerKind::Visibility),
-            "lazy-prm" => {
-                Err("planner \"lazy-prm\" is not implemented yet; use visibility".to_string())
-            }
+            "lazy-prm" => Ok(PlannerKind::LazyPrm),
             _ => Err(format!(
                 "unknown planner \"{s}\"; known: {}",
                 PlannerKind::NAMES.join(", ")
@@ -177,13 +203,15 @@ fn build_space(problem: &Problem, space: usize, radius: f64) -> FreeSpace {
         Map::File { geometry, .. } => geometry,
     };
     let of_space = |spaces: &[crate::problem::SpaceId]| spaces.iter().any(|s| s.index() == space);
+    let blocking: Vec<(usize, &crate::problem::Obstacle)> = m
+        .obstacles
+        .iter()
+        .enumerate()
+        .filter(|(_, o)| of_space(&o.blocks))
+        .collect();
     FreeSpace::new(
         Some(m.bounds),
-        m.obstacles
-            .iter()
-            .filter(|o| of_space(&o.blocks))
-            .map(|o| o.polygon.clone())
-            .collect(),
+        blocking.iter().map(|(_, o)| o.polygon.clone()).collect(),
         m.regions
             .iter()
             .filter(|r| of_space(&r.spaces))
@@ -191,21 +219,40 @@ fn build_space(problem: &Problem, space: usize, radius: f64) -> FreeSpace {
             .collect(),
         radius,
     )
+    .with_obstacle_names(
+        blocking
+            .iter()
+            .map(|(i, o)| o.name.clone().unwrap_or_else(|| format!("obstacle {i}")))
+            .collect(),
+    )
+}
+
+/// An independent seed per free space, from the run's seed.
+fn seed_for(seed: u64, space: usize) -> u64 {
+    seed ^ (space as u64 + 1).wrapping_mul(0x9E37_79B9_7F4A_7C15)
 }
 
 impl Motion {
     /// Builds the free spaces of the problem's species (planner structures
-    /// such as visibility graphs are built on first use).
-    pub fn new(problem: &Problem, planner: PlannerKind) -> Motion {
+    /// such as visibility graphs and roadmaps are built on first use).
+    /// `seed` seeds sampling planners; each free space gets its own stream.
+    pub fn new(problem: &Problem, planner: PlannerKind, seed: u64) -> Motion {
         let (spaces, species_space) = free_spaces(problem);
         let n = problem.points().len();
+        let area = Rect::around(problem.points().iter().copied())
+            .unwrap_or(Rect {
+                min: Point::new(0.0, 0.0),
+                max: Point::new(1.0, 1.0),
+            })
+            .expanded(1.0);
         Motion {
             points: problem.points().to_vec(),
             species_space,
             spaces: spaces
                 .into_iter()
-                .map(|space| SpaceEntry {
-                    planner: planner.build(space.clone()),
+                .enumerate()
+                .map(|(i, space)| SpaceEntry {
+                    planner: planner.build(space.clone(), seed_for(seed, i), area),
                     space,
                     memo: (0..n * (n + 1) / 2).map(|_| OnceLock::new()).collect(),
                 })
@@ -287,6 +334,20 @@ impl Motion {
         self.spaces[self.species_space[species.index()]]
             .planner
             .plan(from, to)
+    }
+
+    /// The error in words, naming obstacles.
+    pub fn explain(&self, species: SpeciesId, error: &MotionError) -> String {
+        let space = self.free_space(species);
+        match error {
+            MotionError::StartNotFree(p, why) => {
+                format!("the start {p} is not free: {}", space.explain(why))
+            }
+            MotionError::GoalNotFree(p, why) => {
+                format!("the goal {p} is not free: {}", space.explain(why))
+            }
+            other => other.to_string(),
+        }
     }
 
     pub fn stats(&self) -> MotionStats {

@@ -36,6 +36,7 @@ pub use diagnostic::{render, Diagnostic, JsonPath, Location, Report, Severity};
 pub use file::{ProblemFile, PROBLEM_FORMAT};
 pub use json::to_pretty_json;
 pub use network::TaskNetwork;
+pub use validate::{ALGORITHMS, PLANNERS, TRAIT_TOLERANCE};
 
 use crate::geometry::{disc_hits_ring, ring_contains, Point, Rect};
 
