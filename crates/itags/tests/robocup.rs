@@ -774,4 +774,32 @@ fn synthetic_city_parse_time() {
         map.places.len(),
         best * 1e3
     );
+    // The whole load of a problem on that map (parse and validation), and
+    // the ground free space built from it.
+    let dir = std::env::temp_dir().join(format!("itags-city-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("map.gml"), &gml).unwrap();
+    std::fs::write(dir.join("scenario.xml"), &scenario).unwrap();
+    let (place, _) = &map.places[0];
+    let problem = format!(
+        r#"{{"format": "itags-problem/1", "name": "city", "traits": ["t"],
+        "map": {{"file": "map.gml", "format": "robocup-gml"}},
+        "species": [{{"name": "car", "traits": {{"t": 1}}, "speed": 1, "radius": 0.5, "space": "ground"}}],
+        "robots": [{{"name": "c", "species": "car", "at": "{place}"}}],
+        "tasks": [{{"name": "x", "requires": {{"t": 1}}, "duration": 1, "from": "{place}"}}]}}"#
+    );
+    std::fs::write(dir.join("problem.json"), problem).unwrap();
+    let start = std::time::Instant::now();
+    let (p, _) = itags::problem::Problem::load(&dir.join("problem.json")).unwrap();
+    let load = start.elapsed().as_secs_f64();
+    let start = std::time::Instant::now();
+    let (spaces, _) = itags::motion::free_spaces(&p);
+    let build = start.elapsed().as_secs_f64();
+    println!(
+        "problem load (parse + validate) {:.1} ms; ground free space {:.1} ms ({} corners)",
+        load * 1e3,
+        build * 1e3,
+        spaces[0].corners().len()
+    );
+    std::fs::remove_dir_all(&dir).ok();
 }
