@@ -1,3 +1,4 @@
 //! Problem generators and, later, map importers.
 
+pub mod maps;
 pub mod random;

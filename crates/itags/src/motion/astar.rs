@@ -18,6 +18,8 @@ struct Entry {
     g: f64,
     node: usize,
     parent: usize,
+    /// The edge from `parent` is already known to be valid.
+    checked: bool,
 }
 
 impl Eq for Entry {}
@@ -42,9 +44,11 @@ impl PartialOrd for Entry {
 
 /// Shortest path from `start` to `goal` over nodes `0..n`.
 ///
-/// `neighbours(u, out)` appends `(v, weight)` for the candidate edges of `u`;
-/// `valid(u, v)` says whether an edge may be used (called at most once per
-/// edge and search, lazily); `heuristic(v)` must never overestimate the
+/// `neighbours(u, out)` appends `(v, weight, known_valid)` for the candidate
+/// edges of `u` (`known_valid` when the edge was checked before: such edges
+/// are relaxed as in Dijkstra's algorithm, which keeps the queue small);
+/// `valid(u, v)` says whether an edge may be used (called lazily, at most
+/// once per edge and search); `heuristic(v)` must never overestimate the
 /// remaining cost. Returns the nodes of the path and its cost.
 ///
 /// ```
@@ -53,9 +57,9 @@ impl PartialOrd for Entry {
 /// let edges = [(0, 1, 1.0), (1, 2, 1.0), (0, 3, 1.0), (3, 2, 1.0), (0, 2, 1.4)];
 /// let (path, cost) = lazy_astar(
 ///     4, 0, 2,
-///     |u, out: &mut Vec<(usize, f64)>| {
+///     |u, out: &mut Vec<(usize, f64, bool)>| {
 ///         for &(a, b, w) in &edges {
-///             if a == u { out.push((b, w)) } else if b == u { out.push((a, w)) }
+///             if a == u { out.push((b, w, false)) } else if b == u { out.push((a, w, false)) }
 ///         }
 ///     },
 ///     |u, v| (u.min(v), u.max(v)) != (0, 2),
@@ -67,12 +71,14 @@ pub fn lazy_astar(
     n: usize,
     start: usize,
     goal: usize,
-    mut neighbours: impl FnMut(usize, &mut Vec<(usize, f64)>),
+    mut neighbours: impl FnMut(usize, &mut Vec<(usize, f64, bool)>),
     mut valid: impl FnMut(usize, usize) -> bool,
     heuristic: impl Fn(usize) -> f64,
 ) -> Option<(Vec<usize>, f64)> {
     let mut parent = vec![NONE; n];
     let mut closed = vec![false; n];
+    // The cost of the best path to each node known to be valid.
+    let mut best = vec![f64::INFINITY; n];
     let mut heap = BinaryHeap::new();
     let mut buf = Vec::new();
     heap.push(Entry {
@@ -80,9 +86,10 @@ pub fn lazy_astar(
         g: 0.0,
         node: start,
         parent: NONE,
+        checked: true,
     });
     while let Some(e) = heap.pop() {
-        if closed[e.node] || (e.parent != NONE && !valid(e.parent, e.node)) {
+        if closed[e.node] || (!e.checked && !valid(e.parent, e.node)) {
             continue;
         }
         closed[e.node] = true;
@@ -97,16 +104,21 @@ pub fn lazy_astar(
         }
         buf.clear();
         neighbours(e.node, &mut buf);
-        for &(v, w) in &buf {
-            if !closed[v] {
-                let g = e.g + w;
-                heap.push(Entry {
-                    f: g + heuristic(v),
-                    g,
-                    node: v,
-                    parent: e.node,
-                });
+        for &(v, w, checked) in &buf {
+            let g = e.g + w;
+            if closed[v] || g >= best[v] {
+                continue;
             }
+            if checked {
+                best[v] = g;
+            }
+            heap.push(Entry {
+                f: g + heuristic(v),
+                g,
+                node: v,
+                parent: e.node,
+                checked,
+            });
         }
     }
     None

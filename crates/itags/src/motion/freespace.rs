@@ -320,9 +320,12 @@ impl FreeSpace {
     /// Whether the disc may move along the straight segment a-b. Both ends
     /// are checked too.
     pub fn segment_free(&self, a: Point, b: Point) -> bool {
-        if !self.point_free(a) || !self.point_free(b) {
-            return false;
-        }
+        self.point_free(a) && self.point_free(b) && self.segment_free_between_free(a, b)
+    }
+
+    /// [`FreeSpace::segment_free`] for ends already known to be free (roadmap
+    /// nodes, corners, checked query points): saves two point checks.
+    pub fn segment_free_between_free(&self, a: Point, b: Point) -> bool {
         if self.walls.size() == 0 {
             return true;
         }

@@ -115,8 +115,13 @@ impl Level {
             VALID => true,
             INVALID => false,
             _ => {
-                let ok = space.segment_free(self.points[lo], self.points[hi]);
-                self.state[lo][k].store(if ok { VALID } else { INVALID }, Ordering::Relaxed);
+                let ok = space.segment_free_between_free(self.points[lo], self.points[hi]);
+                let answer = if ok { VALID } else { INVALID };
+                self.state[lo][k].store(answer, Ordering::Relaxed);
+                let back = self.edges[hi]
+                    .binary_search_by_key(&(lo as u32), |e| e.0)
+                    .expect("roadmap edges are symmetric");
+                self.state[hi][back].store(answer, Ordering::Relaxed);
                 ok
             }
         }
@@ -201,6 +206,11 @@ impl LazyPrm {
         })
     }
 
+    /// Builds the first roadmap level now rather than on the first query.
+    pub fn prepare(&self) {
+        self.level(0);
+    }
+
     /// Roadmap nodes at levels built so far (for statistics).
     pub fn nodes(&self) -> usize {
         self.levels
@@ -217,7 +227,7 @@ impl LazyPrm {
         // Ends joined by at least one valid edge, else skip the search.
         let join = |p: Point| -> Vec<usize> {
             let mut near = level.nearest(p, k);
-            near.retain(|&i| self.space.segment_free(p, level.points[i]));
+            near.retain(|&i| self.space.segment_free_between_free(p, level.points[i]));
             near.sort_unstable();
             near
         };
@@ -237,15 +247,22 @@ impl LazyPrm {
             goal,
             |u, out| {
                 if u == start {
+                    // Start and goal edges were checked when joining.
                     out.extend(
                         from_near
                             .iter()
-                            .map(|&j| (j, from.distance(level.points[j]))),
+                            .map(|&j| (j, from.distance(level.points[j]), true)),
                     );
                 } else if u < n {
-                    out.extend(level.edges[u].iter().map(|&(j, w)| (j as usize, w)));
+                    // Edges known to be blocked are not offered again.
+                    out.extend(level.edges[u].iter().zip(&level.state[u]).filter_map(
+                        |(&(j, w), s)| match s.load(Ordering::Relaxed) {
+                            INVALID => None,
+                            known => Some((j as usize, w, known == VALID)),
+                        },
+                    ));
                     if to_near.binary_search(&u).is_ok() {
-                        out.push((goal, level.points[u].distance(to)));
+                        out.push((goal, level.points[u].distance(to), true));
                     }
                 }
             },
@@ -268,7 +285,7 @@ impl LazyPrm {
         let mut i = 0;
         while i + 1 < path.len() {
             let mut j = path.len() - 1;
-            while j > i + 1 && !self.space.segment_free(path[i], path[j]) {
+            while j > i + 1 && !self.space.segment_free_between_free(path[i], path[j]) {
                 j -= 1;
             }
             out.push(path[j]);

@@ -47,6 +47,11 @@ impl Visibility {
         }
     }
 
+    /// Builds the candidate graph now rather than on the first query.
+    pub fn prepare(&self) {
+        self.graph();
+    }
+
     /// Builds the tangent candidate edges (no collision checks yet): O(n^2)
     /// angle tests over the n corners.
     fn graph(&self) -> &Graph {
@@ -83,8 +88,16 @@ impl Visibility {
             INVALID => false,
             _ => {
                 let corners = self.space.corners();
-                let ok = self.space.segment_free(corners[lo].at, corners[hi].at);
-                g.state[lo][k].store(if ok { VALID } else { INVALID }, Ordering::Relaxed);
+                let ok = self
+                    .space
+                    .segment_free_between_free(corners[lo].at, corners[hi].at);
+                let answer = if ok { VALID } else { INVALID };
+                g.state[lo][k].store(answer, Ordering::Relaxed);
+                // Also in the other end's list, where its neighbours are read.
+                let back = g.edges[hi]
+                    .binary_search_by_key(&(lo as u32), |e| e.0)
+                    .expect("candidate edges are symmetric");
+                g.state[hi][back].store(answer, Ordering::Relaxed);
                 ok
             }
         }
@@ -113,13 +126,20 @@ impl SpacePlanner for Visibility {
                 if u == start {
                     for (j, c) in corners.iter().enumerate() {
                         if c.tangent(angle(c.at, from)) {
-                            out.push((j, from.distance(c.at)));
+                            out.push((j, from.distance(c.at), false));
                         }
                     }
                 } else if u < n {
-                    out.extend(g.edges[u].iter().map(|&(j, w)| (j as usize, w)));
+                    // Edges known to be blocked are not offered again.
+                    let known = &g.state[u];
+                    out.extend(g.edges[u].iter().zip(known).filter_map(|(&(j, w), s)| {
+                        match s.load(Ordering::Relaxed) {
+                            INVALID => None,
+                            known => Some((j as usize, w, known == VALID)),
+                        }
+                    }));
                     if corners[u].tangent(angle(corners[u].at, to)) {
-                        out.push((goal, corners[u].at.distance(to)));
+                        out.push((goal, corners[u].at.distance(to), false));
                     }
                 }
             },
@@ -127,7 +147,7 @@ impl SpacePlanner for Visibility {
                 if u < n && v < n {
                     self.corner_edge_valid(g, u, v)
                 } else {
-                    self.space.segment_free(point(u), point(v))
+                    self.space.segment_free_between_free(point(u), point(v))
                 }
             },
             |v| point(v).distance(to),

@@ -1,7 +1,7 @@
 //! The `itags-problem/1` document as written in a file, before validation.
 //!
 //! These types mirror FORMAT.md key for key; they accept anything of the
-//! right JSON shape and leave the meaning to [`super::validate`].
+//! right JSON shape and leave the meaning to validation ([`super::Problem::from_file`]).
 
 use std::fmt;
 
