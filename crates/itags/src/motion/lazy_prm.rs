@@ -14,7 +14,6 @@
 //! so its answer never depends on which queries ran before or on which
 //! thread.
 
-use std::sync::atomic::{AtomicU8, Ordering};
 use std::sync::{Arc, Mutex, OnceLock};
 
 use rand::{Rng, SeedableRng};
@@ -24,12 +23,9 @@ use rstar::RTree;
 
 use super::astar::lazy_astar;
 use super::freespace::FreeSpace;
+use super::roadmap::LazyGraph;
 use super::{endpoints, MotionError, SpacePlanner};
 use crate::geometry::{Point, Rect};
-
-const UNKNOWN: u8 = 0;
-const VALID: u8 = 1;
-const INVALID: u8 = 2;
 
 /// Sizes of the roadmap.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -58,10 +54,8 @@ type Indexed = GeomWithData<[f64; 2], u32>;
 struct Level {
     points: Vec<Point>,
     tree: RTree<Indexed>,
-    /// Candidate edges (other node, length), sorted by node, with the
-    /// collision answer of each once known.
-    edges: Vec<Vec<(u32, f64)>>,
-    state: Vec<Vec<AtomicU8>>,
+    /// Each sample joined to its nearest samples.
+    graph: LazyGraph,
 }
 
 impl Level {
@@ -73,28 +67,18 @@ impl Level {
                 .map(|(i, p)| Indexed::new([p.x, p.y], i as u32))
                 .collect(),
         );
-        let mut edges: Vec<Vec<(u32, f64)>> = vec![Vec::new(); points.len()];
+        let mut pairs = Vec::new();
         for (i, p) in points.iter().enumerate() {
             for n in tree.nearest_neighbor_iter(&[p.x, p.y]).skip(1).take(k) {
                 let j = n.data as usize;
-                let len = p.distance(points[j]);
-                edges[i].push((j as u32, len));
-                edges[j].push((i as u32, len));
+                pairs.push((i, j, p.distance(points[j])));
             }
         }
-        for e in &mut edges {
-            e.sort_by_key(|x| x.0);
-            e.dedup_by_key(|x| x.0);
-        }
-        let state = edges
-            .iter()
-            .map(|e| e.iter().map(|_| AtomicU8::new(UNKNOWN)).collect())
-            .collect();
+        let graph = LazyGraph::new(points.len(), pairs);
         Level {
             points,
             tree,
-            edges,
-            state,
+            graph,
         }
     }
 
@@ -104,27 +88,6 @@ impl Level {
             .take(k)
             .map(|n| n.data as usize)
             .collect()
-    }
-
-    fn edge_valid(&self, space: &FreeSpace, i: usize, j: usize) -> bool {
-        let (lo, hi) = (i.min(j), i.max(j));
-        let k = self.edges[lo]
-            .binary_search_by_key(&(hi as u32), |e| e.0)
-            .expect("only roadmap edges are checked");
-        match self.state[lo][k].load(Ordering::Relaxed) {
-            VALID => true,
-            INVALID => false,
-            _ => {
-                let ok = space.segment_free_between_free(self.points[lo], self.points[hi]);
-                let answer = if ok { VALID } else { INVALID };
-                self.state[lo][k].store(answer, Ordering::Relaxed);
-                let back = self.edges[hi]
-                    .binary_search_by_key(&(lo as u32), |e| e.0)
-                    .expect("roadmap edges are symmetric");
-                self.state[hi][back].store(answer, Ordering::Relaxed);
-                ok
-            }
-        }
     }
 }
 
@@ -254,24 +217,17 @@ impl LazyPrm {
                             .map(|&j| (j, from.distance(level.points[j]), true)),
                     );
                 } else if u < n {
-                    // Edges known to be blocked are not offered again.
-                    out.extend(level.edges[u].iter().zip(&level.state[u]).filter_map(
-                        |(&(j, w), s)| match s.load(Ordering::Relaxed) {
-                            INVALID => None,
-                            known => Some((j as usize, w, known == VALID)),
-                        },
-                    ));
+                    level.graph.neighbours(u, out);
                     if to_near.binary_search(&u).is_ok() {
                         out.push((goal, level.points[u].distance(to), true));
                     }
                 }
             },
             |u, v| {
-                if u < n && v < n {
-                    level.edge_valid(&self.space, u, v)
-                } else {
-                    true
-                }
+                let (a, b) = (level.points[u], level.points[v]);
+                level
+                    .graph
+                    .valid(u, v, || self.space.segment_free_between_free(a, b))
             },
             |v| point(v).distance(to),
         )?;

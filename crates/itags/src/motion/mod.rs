@@ -22,6 +22,7 @@
 pub mod astar;
 pub mod freespace;
 pub mod lazy_prm;
+pub mod roadmap;
 pub mod straight;
 pub mod visibility;
 

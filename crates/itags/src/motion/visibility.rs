@@ -11,28 +11,18 @@
 //! the path is exact for the polygonal growth and at most about 0.43 r longer
 //! per right-angle corner than the path around rounded corners.
 
-use std::sync::atomic::{AtomicU8, Ordering};
 use std::sync::{Arc, OnceLock};
 
 use super::astar::lazy_astar;
 use super::freespace::FreeSpace;
+use super::roadmap::LazyGraph;
 use super::{endpoints, MotionError, SpacePlanner};
 use crate::geometry::Point;
 
-const UNKNOWN: u8 = 0;
-const VALID: u8 = 1;
-const INVALID: u8 = 2;
-
-/// The candidate edges of each corner: (other corner, length), sorted by
-/// corner, and the collision answer for each once known.
-struct Graph {
-    edges: Vec<Vec<(u32, f64)>>,
-    state: Vec<Vec<AtomicU8>>,
-}
-
 pub struct Visibility {
     space: Arc<FreeSpace>,
-    graph: OnceLock<Graph>,
+    /// Corner pairs tangent at both ends.
+    graph: OnceLock<LazyGraph>,
 }
 
 fn angle(from: Point, to: Point) -> f64 {
@@ -54,53 +44,21 @@ impl Visibility {
 
     /// Builds the tangent candidate edges (no collision checks yet): O(n^2)
     /// angle tests over the n corners.
-    fn graph(&self) -> &Graph {
+    fn graph(&self) -> &LazyGraph {
         self.graph.get_or_init(|| {
             let corners = self.space.corners();
-            let mut edges = vec![Vec::new(); corners.len()];
+            let mut pairs = Vec::new();
             for i in 0..corners.len() {
                 for j in i + 1..corners.len() {
                     let (a, b) = (corners[i], corners[j]);
                     let theta = angle(a.at, b.at);
                     if a.at != b.at && a.tangent(theta) && b.tangent(theta) {
-                        let len = a.at.distance(b.at);
-                        edges[i].push((j as u32, len));
-                        edges[j].push((i as u32, len));
+                        pairs.push((i, j, a.at.distance(b.at)));
                     }
                 }
             }
-            let state = edges
-                .iter()
-                .map(|e| e.iter().map(|_| AtomicU8::new(UNKNOWN)).collect())
-                .collect();
-            Graph { edges, state }
+            LazyGraph::new(corners.len(), pairs)
         })
-    }
-
-    /// Whether the corners i and j see each other, checked once per space.
-    fn corner_edge_valid(&self, g: &Graph, i: usize, j: usize) -> bool {
-        let (lo, hi) = (i.min(j), i.max(j));
-        let k = g.edges[lo]
-            .binary_search_by_key(&(hi as u32), |e| e.0)
-            .expect("only candidate edges are checked");
-        match g.state[lo][k].load(Ordering::Relaxed) {
-            VALID => true,
-            INVALID => false,
-            _ => {
-                let corners = self.space.corners();
-                let ok = self
-                    .space
-                    .segment_free_between_free(corners[lo].at, corners[hi].at);
-                let answer = if ok { VALID } else { INVALID };
-                g.state[lo][k].store(answer, Ordering::Relaxed);
-                // Also in the other end's list, where its neighbours are read.
-                let back = g.edges[hi]
-                    .binary_search_by_key(&(lo as u32), |e| e.0)
-                    .expect("candidate edges are symmetric");
-                g.state[hi][back].store(answer, Ordering::Relaxed);
-                ok
-            }
-        }
     }
 }
 
@@ -130,14 +88,7 @@ impl SpacePlanner for Visibility {
                         }
                     }
                 } else if u < n {
-                    // Edges known to be blocked are not offered again.
-                    let known = &g.state[u];
-                    out.extend(g.edges[u].iter().zip(known).filter_map(|(&(j, w), s)| {
-                        match s.load(Ordering::Relaxed) {
-                            INVALID => None,
-                            known => Some((j as usize, w, known == VALID)),
-                        }
-                    }));
+                    g.neighbours(u, out);
                     if corners[u].tangent(angle(corners[u].at, to)) {
                         out.push((goal, corners[u].at.distance(to), false));
                     }
@@ -145,7 +96,9 @@ impl SpacePlanner for Visibility {
             },
             |u, v| {
                 if u < n && v < n {
-                    self.corner_edge_valid(g, u, v)
+                    g.valid(u, v, || {
+                        self.space.segment_free_between_free(point(u), point(v))
+                    })
                 } else {
                     self.space.segment_free_between_free(point(u), point(v))
                 }
