@@ -14,3 +14,5 @@ pub mod domain;
 pub mod geometry;
 pub mod motion;
 pub mod problem;
+pub mod schedule;
+pub mod solution;

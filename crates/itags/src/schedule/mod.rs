@@ -1,0 +1,566 @@
+//! The scheduling layer (the paper's Section IV-B): for an allocation, a
+//! temporally consistent schedule of small makespan that includes travel and
+//! execution times from the motion layer, or why there is none.
+//!
+//! The simple temporal network has a start and an end time point per task;
+//! its edges are precedence, each task's execution (static duration plus the
+//! slowest member's path from `from` to `to`), and for each robot the travel
+//! between consecutive tasks. The disjunctive constraints (tasks sharing a
+//! robot, mutex pairs) are settled by one *task order*, a linear extension of
+//! the precedence: every robot does its tasks in that order, and of two
+//! mutually exclusive tasks the earlier in the order goes first. Any such
+//! order is consistent (its constraint graph is acyclic by construction), and
+//! every consistent choice of disjunctions is given by some order, so the
+//! search is over orders. A forward pass in order is the longest-path pass
+//! over the resulting DAG: earliest times and the makespan in
+//! O(tasks + members + precedence + mutex).
+//!
+//! Orders are chosen by list scheduling (earliest start first), improved by
+//! tabu search whose moves reverse a disjunction on the critical path.
+//! [`Scheduler::schedule_child`] is the incremental entry point of the
+//! allocation search: the parent's order, the new task placed at the best
+//! position in the robot's sequence, then a short tabu pass.
+
+mod allocation;
+pub mod solution;
+
+pub use allocation::Allocation;
+
+use std::collections::BTreeMap;
+
+use crate::motion::{Motion, MotionError};
+use crate::problem::{Map, PointId, Problem, RobotId, SpeciesId, TaskId};
+
+/// Parameters of the tabu search.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TabuParams {
+    /// Iterations a reversed pair stays forbidden.
+    pub tenure: usize,
+    /// Iterations of a search from scratch.
+    pub iterations: usize,
+    /// Iterations after inserting a task for a child allocation.
+    pub child_iterations: usize,
+    /// Accept a tabu move when it beats the best makespan found.
+    pub aspiration: bool,
+}
+
+impl Default for TabuParams {
+    fn default() -> Self {
+        TabuParams {
+            tenure: 5,
+            iterations: 60,
+            child_iterations: 8,
+            aspiration: true,
+        }
+    }
+}
+
+/// Why an allocation has no schedule.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum ScheduleError {
+    /// A robot cannot make a move its tasks need.
+    #[error("robot \"{robot}\" cannot go from {from} to {to}: {error}")]
+    Motion {
+        robot: String,
+        /// Where the move starts, in words (`its start`, `the end of task "x"`).
+        from: String,
+        /// Where it should end, in words.
+        to: String,
+        error: MotionError,
+    },
+}
+
+/// A schedule: the task order that settles the disjunctions, and the
+/// earliest start and end of every task under it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Schedule {
+    pub order: Vec<TaskId>,
+    pub start: Vec<f64>,
+    pub end: Vec<f64>,
+    pub makespan: f64,
+}
+
+/// What fixed a task's start, for the critical path.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Bound {
+    Zero,
+    Precedence(usize),
+    Mutex(usize),
+    /// The robot's previous task (None: its start position).
+    Robot(usize, Option<usize>),
+}
+
+/// The scheduler of one problem: shares the motion layer, keeps no state
+/// between calls, so one scheduler serves many threads.
+pub struct Scheduler<'a> {
+    problem: &'a Problem,
+    motion: &'a Motion,
+    params: TabuParams,
+    /// Mutex partners of each task.
+    mutex: Vec<Vec<usize>>,
+}
+
+/// An allocation ready to evaluate: members, execution times, and the motion
+/// queries every order needs.
+struct Instance<'s, 'a> {
+    s: &'s Scheduler<'a>,
+    members: Vec<Vec<usize>>,
+    /// Static duration plus the slowest member's path from `from` to `to`.
+    exec: Vec<f64>,
+}
+
+struct Pass {
+    start: Vec<f64>,
+    end: Vec<f64>,
+    bound: Vec<Bound>,
+    makespan: f64,
+}
+
+impl<'a> Scheduler<'a> {
+    pub fn new(problem: &'a Problem, motion: &'a Motion, params: TabuParams) -> Scheduler<'a> {
+        let mut mutex = vec![Vec::new(); problem.tasks().len()];
+        for &(a, b) in problem.mutex() {
+            mutex[a.index()].push(b.index());
+            mutex[b.index()].push(a.index());
+        }
+        Scheduler {
+            problem,
+            motion,
+            params,
+            mutex,
+        }
+    }
+
+    pub fn problem(&self) -> &Problem {
+        self.problem
+    }
+
+    fn species(&self, r: usize) -> (SpeciesId, f64) {
+        let robot = &self.problem.robots()[r];
+        (
+            robot.species,
+            self.problem.species()[robot.species.index()].speed,
+        )
+    }
+
+    /// Travel time of robot `r` between two points.
+    fn travel(&self, r: usize, a: PointId, b: PointId) -> Result<f64, MotionError> {
+        let (species, speed) = self.species(r);
+        Ok(self.motion.length(species, a, b)? / speed)
+    }
+
+    fn instance(&self, alloc: &Allocation) -> Result<Instance<'_, 'a>, ScheduleError> {
+        let tasks = self.problem.tasks();
+        let mut members = Vec::with_capacity(tasks.len());
+        let mut exec = Vec::with_capacity(tasks.len());
+        for (t, task) in tasks.iter().enumerate() {
+            let m: Vec<usize> = alloc
+                .coalition(TaskId::from(t))
+                .map(RobotId::index)
+                .collect();
+            let mut slowest = 0.0f64;
+            for &r in &m {
+                let time = self
+                    .travel(r, task.from.point, task.to.point)
+                    .map_err(|error| ScheduleError::Motion {
+                        robot: self.problem.robots()[r].name.clone(),
+                        from: format!("the start of task \"{}\"", task.name),
+                        to: format!("its end at {}", self.problem.point(task.to.point)),
+                        error,
+                    })?;
+                slowest = slowest.max(time);
+            }
+            exec.push(task.duration + slowest);
+            members.push(m);
+        }
+        Ok(Instance {
+            s: self,
+            members,
+            exec,
+        })
+    }
+
+    /// A schedule from scratch: list scheduling, then tabu search.
+    pub fn schedule(&self, alloc: &Allocation) -> Result<Schedule, ScheduleError> {
+        let inst = self.instance(alloc)?;
+        let order = inst.list_order()?;
+        inst.tabu(order, self.params.iterations)
+    }
+
+    /// The schedule of `parent_alloc` plus `robot` on `task`, from the
+    /// parent's schedule: the task is placed at the best position of the
+    /// robot's sequence, then a short tabu pass.
+    pub fn schedule_child(
+        &self,
+        parent_alloc: &Allocation,
+        parent: &Schedule,
+        robot: RobotId,
+        task: TaskId,
+    ) -> Result<Schedule, ScheduleError> {
+        let child = parent_alloc.with(task, robot);
+        let inst = self.instance(&child)?;
+        let t = task.index();
+        let order: Vec<usize> = parent.order.iter().map(|x| x.index()).collect();
+        // Candidate orders: the parent's, and the task moved just before each
+        // task of the robot, or after its last one.
+        let robot_tasks: Vec<usize> = order
+            .iter()
+            .copied()
+            .filter(|&x| x != t && inst.members[x].contains(&robot.index()))
+            .collect();
+        let mut candidates = vec![order.clone()];
+        for &x in &robot_tasks {
+            if let Some(o) = inst.move_before(&order, t, x) {
+                candidates.push(o);
+            }
+        }
+        if let Some(&last) = robot_tasks.last() {
+            if let Some(o) = inst.move_after(&order, t, last) {
+                candidates.push(o);
+            }
+        }
+        let mut best: Option<(f64, Vec<usize>)> = None;
+        for o in candidates {
+            let m = inst.forward(&o)?.makespan;
+            if best.as_ref().is_none_or(|(b, _)| m < *b) {
+                best = Some((m, o));
+            }
+        }
+        let (_, order) = best.expect("the parent's order is a candidate");
+        inst.tabu(order, self.params.child_iterations)
+    }
+
+    /// sigma_best of NSQ (Eq. 3): precedence only, static durations, no
+    /// allocation, no travel.
+    pub fn best_makespan(&self) -> f64 {
+        let net = self.problem.network();
+        let mut end = vec![0.0f64; self.problem.tasks().len()];
+        for &t in net.topological_order() {
+            let s = net
+                .predecessors(t)
+                .iter()
+                .map(|&a| end[a])
+                .fold(0.0, f64::max);
+            end[t] = s + self.problem.tasks()[t].duration;
+        }
+        end.into_iter().fold(0.0, f64::max)
+    }
+
+    /// sigma_worst of NSQ: the paper's over-estimate 2 M z / w + sum of
+    /// durations, with w the slowest speed and z = [`longest_path_bound`].
+    pub fn worst_makespan(&self) -> f64 {
+        let p = self.problem;
+        let w = p
+            .species()
+            .iter()
+            .map(|s| s.speed)
+            .fold(f64::INFINITY, f64::min);
+        let w = if w.is_finite() { w } else { 1.0 };
+        let m = p.tasks().len() as f64;
+        2.0 * m * longest_path_bound(p) / w + p.tasks().iter().map(|t| t.duration).sum::<f64>()
+    }
+}
+
+/// A cheap over-estimate of the longest path a robot may need: the diagonal
+/// of the map (its bounds, or the box around the problem's points on an open
+/// map) plus the perimeters of all obstacles and regions, since a shortest
+/// path never needs more than the straight line plus walks around what it
+/// meets. Used only to normalise NSQ.
+pub fn longest_path_bound(p: &Problem) -> f64 {
+    use crate::geometry::{ring_edges, Rect};
+    let perimeter =
+        |ring: &[crate::geometry::Point]| ring_edges(ring).map(|(a, b)| a.distance(b)).sum::<f64>();
+    let points_box = Rect::around(p.points().iter().copied());
+    let (bounds, walls) = match p.map() {
+        Map::Open => (points_box, 0.0),
+        Map::Polygons(m) | Map::File { geometry: m, .. } => (
+            Some(m.bounds),
+            m.obstacles
+                .iter()
+                .map(|o| perimeter(&o.polygon))
+                .sum::<f64>()
+                + m.regions.iter().map(|r| perimeter(&r.polygon)).sum::<f64>(),
+        ),
+    };
+    let diagonal = bounds.map_or(0.0, |b| b.width().hypot(b.height()));
+    (diagonal + walls).max(1.0)
+}
+
+impl Instance<'_, '_> {
+    fn motion_error(
+        &self,
+        r: usize,
+        prev: Option<usize>,
+        t: usize,
+        error: MotionError,
+    ) -> ScheduleError {
+        let p = self.s.problem;
+        ScheduleError::Motion {
+            robot: p.robots()[r].name.clone(),
+            from: match prev {
+                None => format!("its start {}", p.point(p.robots()[r].at.point)),
+                Some(x) => format!("the end of task \"{}\"", p.tasks()[x].name),
+            },
+            to: format!("task \"{}\"", p.tasks()[t].name),
+            error,
+        }
+    }
+
+    /// Earliest times under `order` (a linear extension of precedence).
+    fn forward(&self, order: &[usize]) -> Result<Pass, ScheduleError> {
+        let p = self.s.problem;
+        let n = order.len();
+        let tasks = p.tasks();
+        let mut pos = vec![0usize; n];
+        for (i, &t) in order.iter().enumerate() {
+            pos[t] = i;
+        }
+        let robots = p.robots().len();
+        let mut free = vec![0.0f64; robots];
+        let mut last: Vec<Option<usize>> = vec![None; robots];
+        let (mut start, mut end) = (vec![0.0f64; n], vec![0.0f64; n]);
+        let mut bound = vec![Bound::Zero; n];
+        for &t in order {
+            let (mut s, mut b) = (0.0f64, Bound::Zero);
+            for &a in p.network().predecessors(t) {
+                if end[a] > s {
+                    (s, b) = (end[a], Bound::Precedence(a));
+                }
+            }
+            for &m in &self.s.mutex[t] {
+                if pos[m] < pos[t] && end[m] > s {
+                    (s, b) = (end[m], Bound::Mutex(m));
+                }
+            }
+            for &r in &self.members[t] {
+                let from = last[r].map_or(p.robots()[r].at.point, |x| tasks[x].to.point);
+                let travel = self
+                    .s
+                    .travel(r, from, tasks[t].from.point)
+                    .map_err(|e| self.motion_error(r, last[r], t, e))?;
+                let arrive = free[r] + travel;
+                if arrive > s {
+                    (s, b) = (arrive, Bound::Robot(r, last[r]));
+                }
+            }
+            start[t] = s;
+            end[t] = s + self.exec[t];
+            bound[t] = b;
+            for &r in &self.members[t] {
+                free[r] = end[t];
+                last[r] = Some(t);
+            }
+        }
+        let makespan = end.iter().copied().fold(0.0, f64::max);
+        Ok(Pass {
+            start,
+            end,
+            bound,
+            makespan,
+        })
+    }
+
+    /// List scheduling: repeatedly the ready task that can start earliest
+    /// (ties: lowest index).
+    fn list_order(&self) -> Result<Vec<usize>, ScheduleError> {
+        let p = self.s.problem;
+        let net = p.network();
+        let tasks = p.tasks();
+        let n = tasks.len();
+        let mut missing: Vec<usize> = (0..n).map(|t| net.predecessors(t).len()).collect();
+        let mut placed = vec![false; n];
+        let mut end = vec![0.0f64; n];
+        let robots = p.robots().len();
+        let mut free = vec![0.0f64; robots];
+        let mut last: Vec<Option<usize>> = vec![None; robots];
+        let mut order = Vec::with_capacity(n);
+        for _ in 0..n {
+            let mut best: Option<(f64, usize)> = None;
+            for t in (0..n).filter(|&t| !placed[t] && missing[t] == 0) {
+                let mut s = net
+                    .predecessors(t)
+                    .iter()
+                    .map(|&a| end[a])
+                    .fold(0.0, f64::max);
+                for &m in &self.s.mutex[t] {
+                    if placed[m] {
+                        s = s.max(end[m]);
+                    }
+                }
+                for &r in &self.members[t] {
+                    let from = last[r].map_or(p.robots()[r].at.point, |x| tasks[x].to.point);
+                    let travel = self
+                        .s
+                        .travel(r, from, tasks[t].from.point)
+                        .map_err(|e| self.motion_error(r, last[r], t, e))?;
+                    s = s.max(free[r] + travel);
+                }
+                if best.is_none_or(|(b, _)| s < b) {
+                    best = Some((s, t));
+                }
+            }
+            let (s, t) = best.expect("a DAG always has a ready task");
+            placed[t] = true;
+            end[t] = s + self.exec[t];
+            for &r in &self.members[t] {
+                free[r] = end[t];
+                last[r] = Some(t);
+            }
+            for &x in net.successors(t) {
+                missing[x] -= 1;
+            }
+            order.push(t);
+        }
+        Ok(order)
+    }
+
+    /// The order with `t` moved to just before `a`, if precedence allows.
+    fn move_before(&self, order: &[usize], t: usize, a: usize) -> Option<Vec<usize>> {
+        let net = self.s.problem.network();
+        let (pt, pa) = (
+            order.iter().position(|&x| x == t)?,
+            order.iter().position(|&x| x == a)?,
+        );
+        if pt < pa {
+            return None; // already before
+        }
+        if order[pa..pt].iter().any(|&x| net.precedes(x, t)) {
+            return None;
+        }
+        let mut o = order.to_vec();
+        o.remove(pt);
+        o.insert(pa, t);
+        Some(o)
+    }
+
+    /// The order with `a` moved to just after `t`, if precedence allows.
+    fn move_after(&self, order: &[usize], a: usize, t: usize) -> Option<Vec<usize>> {
+        let net = self.s.problem.network();
+        let (pa, pt) = (
+            order.iter().position(|&x| x == a)?,
+            order.iter().position(|&x| x == t)?,
+        );
+        if pa > pt {
+            return None; // already after
+        }
+        if order[pa + 1..=pt].iter().any(|&x| net.precedes(a, x)) {
+            return None;
+        }
+        let mut o = order.to_vec();
+        o.remove(pa);
+        o.insert(pt, a);
+        Some(o)
+    }
+
+    /// The disjunctive arcs (earlier task, later task) on the critical path.
+    fn critical_disjunctions(&self, pass: &Pass) -> Vec<(usize, usize)> {
+        let Some(mut t) = (0..pass.end.len())
+            .max_by(|&a, &b| pass.end[a].total_cmp(&pass.end[b]).then(b.cmp(&a)))
+        else {
+            return Vec::new();
+        };
+        let mut arcs = Vec::new();
+        loop {
+            match pass.bound[t] {
+                Bound::Zero | Bound::Robot(_, None) => break,
+                Bound::Precedence(a) => t = a,
+                Bound::Mutex(a) | Bound::Robot(_, Some(a)) => {
+                    arcs.push((a, t));
+                    t = a;
+                }
+            }
+        }
+        arcs
+    }
+
+    /// Tabu search from `order`: each iteration tries, for every disjunctive
+    /// arc a -> t on the critical path, moving t before a and a after t, and
+    /// takes the best move that is not tabu (or beats the best so far).
+    fn tabu(&self, order: Vec<usize>, iterations: usize) -> Result<Schedule, ScheduleError> {
+        let params = self.s.params;
+        let mut current = order;
+        let mut pass = self.forward(&current)?;
+        let mut best = (
+            pass.makespan,
+            current.clone(),
+            pass.start.clone(),
+            pass.end.clone(),
+        );
+        // (x, y) -> iteration until which putting x before y again is tabu.
+        let mut tabu: BTreeMap<(usize, usize), usize> = BTreeMap::new();
+        for it in 0..iterations {
+            // (makespan, order, its pass, the reversed arc)
+            type Move = (f64, Vec<usize>, Pass, (usize, usize));
+            let mut chosen: Option<Move> = None;
+            for (a, t) in self.critical_disjunctions(&pass) {
+                for o in [
+                    self.move_before(&current, t, a),
+                    self.move_after(&current, a, t),
+                ]
+                .into_iter()
+                .flatten()
+                {
+                    let next = self.forward(&o)?;
+                    let forbidden = tabu.get(&(t, a)).is_some_and(|&until| until > it);
+                    let allowed = !forbidden || (params.aspiration && next.makespan < best.0);
+                    if allowed && chosen.as_ref().is_none_or(|c| next.makespan < c.0) {
+                        chosen = Some((next.makespan, o, next, (a, t)));
+                    }
+                }
+            }
+            let Some((m, o, next, (a, t))) = chosen else {
+                break;
+            };
+            // t now precedes a; putting a back before t is tabu for a while.
+            tabu.insert((a, t), it + 1 + params.tenure);
+            current = o;
+            pass = next;
+            if m < best.0 {
+                best = (m, current.clone(), pass.start.clone(), pass.end.clone());
+            }
+        }
+        let (makespan, order, start, end) = best;
+        Ok(Schedule {
+            order: order.into_iter().map(TaskId::from).collect(),
+            start,
+            end,
+            makespan,
+        })
+    }
+}
+
+/// Every order (linear extension of precedence) of a small instance, and the
+/// best makespan among them: the optimum the tabu search is tested against.
+/// Exponential: for tests and tiny problems only.
+pub fn optimal_makespan(s: &Scheduler, alloc: &Allocation) -> Result<f64, ScheduleError> {
+    let inst = s.instance(alloc)?;
+    let net = s.problem.network();
+    let n = s.problem.tasks().len();
+    let mut best = f64::INFINITY;
+    let mut order = Vec::with_capacity(n);
+    let mut used = vec![false; n];
+    fn extend(
+        inst: &Instance,
+        net: &crate::problem::TaskNetwork,
+        order: &mut Vec<usize>,
+        used: &mut [bool],
+        best: &mut f64,
+    ) -> Result<(), ScheduleError> {
+        if order.len() == used.len() {
+            *best = best.min(inst.forward(order)?.makespan);
+            return Ok(());
+        }
+        for t in 0..used.len() {
+            if !used[t] && net.predecessors(t).iter().all(|&a| used[a]) {
+                used[t] = true;
+                order.push(t);
+                extend(inst, net, order, used, best)?;
+                order.pop();
+                used[t] = false;
+            }
+        }
+        Ok(())
+    }
+    extend(&inst, net, &mut order, &mut used, &mut best)?;
+    Ok(if n == 0 { 0.0 } else { best })
+}

@@ -1,0 +1,167 @@
+//! A schedule written out as an `itags-solution/1` document, with the paths
+//! from the motion layer.
+
+use std::collections::BTreeMap;
+
+use super::{Allocation, Schedule, ScheduleError};
+use crate::motion::Motion;
+use crate::problem::{Problem, RobotId, TaskId};
+use crate::solution::{Leg, RobotPlan, SolutionFile, TaskPlan, SOLUTION_FORMAT};
+
+/// The solution file of a schedule. Legs depart when the robot's previous
+/// task ends (or at 0) and arrive after the travel time; the robot then
+/// waits for the task's start.
+pub fn solution_file(
+    problem: &Problem,
+    motion: &Motion,
+    alloc: &Allocation,
+    schedule: &Schedule,
+) -> Result<SolutionFile, ScheduleError> {
+    let tasks = problem.tasks();
+    let robot_name = |r: RobotId| problem.robots()[r.index()].name.clone();
+    let motion_error = |r: RobotId, from: String, to: String, error| ScheduleError::Motion {
+        robot: robot_name(r),
+        from,
+        to,
+        error,
+    };
+    let mut allocation = BTreeMap::new();
+    let mut plans = Vec::new();
+    for &t in &schedule.order {
+        let task = &tasks[t.index()];
+        let coalition: Vec<RobotId> = alloc.coalition(t).collect();
+        let mut paths = BTreeMap::new();
+        for &r in &coalition {
+            let species = problem.robots()[r.index()].species;
+            let path = motion
+                .path(species, task.from.point, task.to.point)
+                .map_err(|e| {
+                    motion_error(
+                        r,
+                        format!("the start of task \"{}\"", task.name),
+                        "its end".into(),
+                        e,
+                    )
+                })?;
+            paths.insert(robot_name(r), path);
+        }
+        let names: Vec<String> = coalition.iter().map(|&r| robot_name(r)).collect();
+        allocation.insert(task.name.clone(), names.clone());
+        plans.push(TaskPlan {
+            name: task.name.clone(),
+            coalition: names,
+            start: schedule.start[t.index()],
+            end: schedule.end[t.index()],
+            paths,
+        });
+    }
+    let mut robots = Vec::new();
+    for (r, robot) in problem.robots().iter().enumerate() {
+        let rid = RobotId::from(r);
+        let species = &problem.species()[robot.species.index()];
+        let (mut at, mut free, mut came_from) = (robot.at.point, 0.0, "its start".to_string());
+        let mut legs = Vec::new();
+        for &t in schedule.order.iter().filter(|&&t| alloc.has(t, rid)) {
+            let task = &tasks[t.index()];
+            let path = motion
+                .path(robot.species, at, task.from.point)
+                .map_err(|e| {
+                    motion_error(rid, came_from.clone(), format!("task \"{}\"", task.name), e)
+                })?;
+            let travel = crate::geometry::polyline_length(&path) / species.speed;
+            legs.push(Leg {
+                to_task: task.name.clone(),
+                depart: free,
+                arrive: free + travel,
+                path,
+            });
+            at = task.to.point;
+            free = schedule.end[t.index()];
+            came_from = format!("the end of task \"{}\"", task.name);
+        }
+        robots.push(RobotPlan {
+            name: robot.name.clone(),
+            legs,
+        });
+    }
+    Ok(SolutionFile {
+        format: SOLUTION_FORMAT.to_string(),
+        problem: problem.name().to_string(),
+        status: "solved".to_string(),
+        reason: None,
+        makespan: Some(schedule.makespan),
+        allocation: Some(allocation),
+        tasks: Some(plans),
+        robots: Some(robots),
+        stats: serde_json::Map::new(),
+    })
+}
+
+/// A solution file saying there is no solution, and why.
+pub fn unsolved_file(problem: &Problem, status: &str, reason: String) -> SolutionFile {
+    SolutionFile {
+        format: SOLUTION_FORMAT.to_string(),
+        problem: problem.name().to_string(),
+        status: status.to_string(),
+        reason: Some(reason),
+        makespan: None,
+        allocation: None,
+        tasks: None,
+        robots: None,
+        stats: serde_json::Map::new(),
+    }
+}
+
+/// Reads an allocation file: a JSON object from task name to robot names.
+/// Tasks not named get no robot. Every unknown name is reported.
+pub fn read_allocation(problem: &Problem, text: &str) -> Result<Allocation, Vec<String>> {
+    let map: BTreeMap<String, Vec<String>> =
+        serde_json::from_str(text).map_err(|e| vec![format!("allocation file: {e}")])?;
+    let mut alloc = Allocation::for_problem(problem);
+    let mut errors = Vec::new();
+    for (task, robots) in &map {
+        let Some(t) = problem.task_by_name(task) else {
+            errors.push(format!("unknown task \"{task}\" in the allocation"));
+            continue;
+        };
+        for robot in robots {
+            match problem.robot_by_name(robot) {
+                Some(r) => {
+                    if !alloc.assign(t, r) {
+                        errors.push(format!(
+                            "robot \"{robot}\" is given twice to task \"{task}\""
+                        ));
+                    }
+                }
+                None => errors.push(format!(
+                    "unknown robot \"{robot}\" in the allocation of task \"{task}\""
+                )),
+            }
+        }
+    }
+    if errors.is_empty() {
+        Ok(alloc)
+    } else {
+        Err(errors)
+    }
+}
+
+/// The trait requirements an allocation leaves unmet: (task, trait, needed,
+/// given).
+pub fn unmet_traits(problem: &Problem, alloc: &Allocation) -> Vec<(String, String, f64, f64)> {
+    let (q, y) = (problem.robot_traits(), problem.desired_traits());
+    let mut out = Vec::new();
+    for (t, task) in problem.tasks().iter().enumerate() {
+        for (u, name) in problem.traits().iter().enumerate() {
+            let need = y.get(t, u);
+            let given: f64 = alloc
+                .coalition(TaskId::from(t))
+                .map(|r| q.get(r.index(), u))
+                .sum();
+            if need > 0.0 && given < need * (1.0 - crate::problem::TRAIT_TOLERANCE) {
+                out.push((task.name.clone(), name.clone(), need, given));
+            }
+        }
+    }
+    out
+}

@@ -1,0 +1,60 @@
+//! The `itags-solution/1` document, key for key with FORMAT.md.
+
+use std::collections::BTreeMap;
+
+use serde::{Deserialize, Serialize};
+
+use crate::geometry::Point;
+
+/// The format tag this build reads and writes.
+pub const SOLUTION_FORMAT: &str = "itags-solution/1";
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SolutionFile {
+    pub format: String,
+    /// The problem's name.
+    pub problem: String,
+    /// `solved`, or why there is no solution (`infeasible`, `limit`, ...).
+    pub status: String,
+    /// Why there is no solution, in words (absent when solved).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reason: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub makespan: Option<f64>,
+    /// Task name to the names of its coalition's robots.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub allocation: Option<BTreeMap<String, Vec<String>>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tasks: Option<Vec<TaskPlan>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub robots: Option<Vec<RobotPlan>>,
+    #[serde(default)]
+    pub stats: serde_json::Map<String, serde_json::Value>,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TaskPlan {
+    pub name: String,
+    pub coalition: Vec<String>,
+    pub start: f64,
+    pub end: f64,
+    /// Each member's execution path, from the task's `from` to its `to`.
+    pub paths: BTreeMap<String, Vec<Point>>,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RobotPlan {
+    pub name: String,
+    /// The robot's travels in order, one before each of its tasks.
+    pub legs: Vec<Leg>,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Leg {
+    pub to_task: String,
+    pub depart: f64,
+    pub arrive: f64,
+    /// From where the robot was (its `at`, or the previous task's `to`) to
+    /// the task's `from`.
+    pub path: Vec<Point>,
+}

@@ -1,0 +1,7 @@
+//! Solutions: the `itags-solution/1` document, and the independent verifier
+//! that checks one against its problem.
+
+pub mod file;
+pub mod verify;
+
+pub use file::{Leg, RobotPlan, SolutionFile, TaskPlan, SOLUTION_FORMAT};

@@ -1,0 +1,309 @@
+//! The scheduler on cases worked out by hand, and against the optimum over
+//! every task order on many random small instances.
+
+use itags::domain::random::RandomProblem;
+use itags::motion::{Motion, PlannerKind};
+use itags::problem::{Problem, RobotId, TaskId};
+use itags::schedule::{optimal_makespan, Allocation, Schedule, Scheduler, TabuParams};
+use rand::seq::SliceRandom;
+use rand::{Rng, SeedableRng};
+use rand_pcg::Pcg64Mcg;
+
+/// An open-map problem from compact lists: robots (name, speed, at), tasks
+/// (name, duration, from, to), precedence and mutex by name. Every robot is
+/// of its own species with trait `t` = 1; every task requires nothing, so
+/// any coalition is allowed.
+fn problem(
+    robots: &[(&str, f64, [f64; 2])],
+    tasks: &[(&str, f64, [f64; 2], [f64; 2])],
+    prec: &[(&str, &str)],
+    mutex: &[(&str, &str)],
+) -> Problem {
+    let species: Vec<_> = robots
+        .iter()
+        .map(|(n, speed, _)| serde_json::json!({"name": format!("s-{n}"), "traits": {"t": 1}, "speed": speed, "space": "ground"}))
+        .collect();
+    let robots: Vec<_> = robots
+        .iter()
+        .map(|(n, _, at)| serde_json::json!({"name": n, "species": format!("s-{n}"), "at": at}))
+        .collect();
+    let tasks: Vec<_> = tasks
+        .iter()
+        .map(|(n, d, from, to)| serde_json::json!({"name": n, "duration": d, "from": from, "to": to}))
+        .collect();
+    let v = serde_json::json!({
+        "format": "itags-problem/1", "name": "hand", "traits": ["t"], "map": "open",
+        "species": species, "robots": robots, "tasks": tasks, "precedence": prec, "mutex": mutex,
+    });
+    Problem::parse(&v.to_string(), None)
+        .unwrap_or_else(|r| panic!("{}", r.render(None)))
+        .0
+}
+
+fn alloc(p: &Problem, pairs: &[(&str, &str)]) -> Allocation {
+    let mut a = Allocation::for_problem(p);
+    for (t, r) in pairs {
+        a.assign(p.task_by_name(t).unwrap(), p.robot_by_name(r).unwrap());
+    }
+    a
+}
+
+fn run(p: &Problem, pairs: &[(&str, &str)]) -> Schedule {
+    let motion = Motion::new(p, PlannerKind::Straight, 0);
+    let s = Scheduler::new(p, &motion, TabuParams::default());
+    let a = alloc(p, pairs);
+    let schedule = s.schedule(&a).unwrap();
+    // The enumeration of every order agrees.
+    assert!((optimal_makespan(&s, &a).unwrap() - schedule.makespan).abs() < 1e-9);
+    schedule
+}
+
+fn times(p: &Problem, s: &Schedule, task: &str) -> (f64, f64) {
+    let t = p.task_by_name(task).unwrap().index();
+    (s.start[t], s.end[t])
+}
+
+#[test]
+fn precedence_chain() {
+    // A (r1, 10 s) -> B (r2, 5 s) -> C (r1, 2 s), all at the origin where the
+    // robots start: A [0, 10], B [10, 15], C [15, 17]; r1 waits for B.
+    let o = [0.0, 0.0];
+    let p = problem(
+        &[("r1", 1.0, o), ("r2", 1.0, o)],
+        &[("A", 10.0, o, o), ("B", 5.0, o, o), ("C", 2.0, o, o)],
+        &[("A", "B"), ("B", "C")],
+        &[],
+    );
+    let s = run(&p, &[("A", "r1"), ("B", "r2"), ("C", "r1")]);
+    assert_eq!(
+        (times(&p, &s, "A"), times(&p, &s, "B"), times(&p, &s, "C")),
+        ((0.0, 10.0), (10.0, 15.0), (15.0, 17.0))
+    );
+    assert_eq!(s.makespan, 17.0);
+}
+
+#[test]
+fn two_robots_share_a_task() {
+    // T at (3, 4), 5 s. r1 (speed 1) arrives at 5, r2 (speed 5) at 1: the
+    // task starts when the last member arrives, 5, and ends at 10.
+    let p = problem(
+        &[("r1", 1.0, [0.0, 0.0]), ("r2", 5.0, [0.0, 0.0])],
+        &[("T", 5.0, [3.0, 4.0], [3.0, 4.0])],
+        &[],
+        &[],
+    );
+    let s = run(&p, &[("T", "r1"), ("T", "r2")]);
+    assert_eq!(times(&p, &s, "T"), (5.0, 10.0));
+}
+
+#[test]
+fn one_robot_two_tasks_either_order() {
+    // r at the origin, speed 1; A at (10, 0), B at (20, 0), 1 s each.
+    // A then B: A [10, 11], B [21, 22]. B then A: B [20, 21], A [31, 32].
+    let tasks = [
+        ("A", 1.0, [10.0, 0.0], [10.0, 0.0]),
+        ("B", 1.0, [20.0, 0.0], [20.0, 0.0]),
+    ];
+    let p = problem(&[("r", 1.0, [0.0, 0.0])], &tasks, &[], &[]);
+    let s = run(&p, &[("A", "r"), ("B", "r")]);
+    assert_eq!(
+        (times(&p, &s, "A"), times(&p, &s, "B")),
+        ((10.0, 11.0), (21.0, 22.0))
+    );
+    // Precedence B -> A forces the other order.
+    let p = problem(&[("r", 1.0, [0.0, 0.0])], &tasks, &[("B", "A")], &[]);
+    let s = run(&p, &[("A", "r"), ("B", "r")]);
+    assert_eq!(
+        (times(&p, &s, "B"), times(&p, &s, "A")),
+        ((20.0, 21.0), (31.0, 32.0))
+    );
+}
+
+#[test]
+fn mutex_pair() {
+    // A at the origin (r1 there, 10 s); B at (6, 0) (r2 from the origin at
+    // speed 1 arrives at 6, 4 s). A first: A [0, 10], B [10, 14] -> 14.
+    // B first: B [6, 10], A [10, 20] -> 20. Without the mutex: 10.
+    let robots = [("r1", 1.0, [0.0, 0.0]), ("r2", 1.0, [0.0, 0.0])];
+    let tasks = [
+        ("A", 10.0, [0.0, 0.0], [0.0, 0.0]),
+        ("B", 4.0, [6.0, 0.0], [6.0, 0.0]),
+    ];
+    let p = problem(&robots, &tasks, &[], &[("A", "B")]);
+    let s = run(&p, &[("A", "r1"), ("B", "r2")]);
+    assert_eq!(
+        (times(&p, &s, "A"), times(&p, &s, "B")),
+        ((0.0, 10.0), (10.0, 14.0))
+    );
+    let p = problem(&robots, &tasks, &[], &[]);
+    assert_eq!(run(&p, &[("A", "r1"), ("B", "r2")]).makespan, 10.0);
+}
+
+#[test]
+fn travel_on_an_open_map() {
+    // r at the origin, speed 2. A at (6, 8), 3 s; B at (6, 0), 0 s.
+    // A first: 10 m = 5 s, A [5, 8], 8 m = 4 s, B [12, 12] -> 12.
+    // B first: 6 m = 3 s, B [3, 3], 8 m = 4 s, A [7, 10] -> 10 (optimal).
+    let p = problem(
+        &[("r", 2.0, [0.0, 0.0])],
+        &[
+            ("A", 3.0, [6.0, 8.0], [6.0, 8.0]),
+            ("B", 0.0, [6.0, 0.0], [6.0, 0.0]),
+        ],
+        &[],
+        &[],
+    );
+    let s = run(&p, &[("A", "r"), ("B", "r")]);
+    assert_eq!(
+        (times(&p, &s, "B"), times(&p, &s, "A")),
+        ((3.0, 3.0), (7.0, 10.0))
+    );
+}
+
+#[test]
+fn the_slowest_member_sets_the_execution_time() {
+    // T carries something from (0, 0) to (0, 12), 2 s of work; r1 (speed 4)
+    // needs 3 s, r2 (speed 2) 6 s: T [0, 2 + 6 = 8]. The milestone M (5 s,
+    // no robot) follows T: [8, 13]. Then r1 does U at (0, 12), right there.
+    let o = [0.0, 0.0];
+    let p = problem(
+        &[("r1", 4.0, o), ("r2", 2.0, o)],
+        &[
+            ("T", 2.0, o, [0.0, 12.0]),
+            ("M", 5.0, o, o),
+            ("U", 1.0, [0.0, 12.0], [0.0, 12.0]),
+        ],
+        &[("T", "M"), ("T", "U")],
+        &[],
+    );
+    let s = run(&p, &[("T", "r1"), ("T", "r2"), ("U", "r1")]);
+    assert_eq!(
+        (times(&p, &s, "T"), times(&p, &s, "M"), times(&p, &s, "U")),
+        ((0.0, 8.0), (8.0, 13.0), (8.0, 9.0))
+    );
+    assert_eq!(s.makespan, 13.0);
+}
+
+#[test]
+fn reference_makespans_of_nsq() {
+    // sigma_best: precedence only, durations only: A (10) -> B (5), C (2)
+    // alone: 15. sigma_worst = 2 M z / w + sum of durations, with z the
+    // points' box diagonal on an open map: box (0,0)-(3,4) -> 5; w = 1.
+    let p = problem(
+        &[("r1", 1.0, [0.0, 0.0]), ("r2", 2.0, [3.0, 4.0])],
+        &[
+            ("A", 10.0, [0.0, 0.0], [0.0, 0.0]),
+            ("B", 5.0, [0.0, 0.0], [0.0, 0.0]),
+            ("C", 2.0, [3.0, 4.0], [3.0, 4.0]),
+        ],
+        &[("A", "B")],
+        &[],
+    );
+    let motion = Motion::new(&p, PlannerKind::Straight, 0);
+    let s = Scheduler::new(&p, &motion, TabuParams::default());
+    assert_eq!(s.best_makespan(), 15.0);
+    assert_eq!(s.worst_makespan(), 2.0 * 3.0 * 5.0 / 1.0 + 17.0);
+}
+
+/// A random allocation that meets every requirement: robots in random order
+/// until the task is satisfied.
+fn random_allocation(p: &Problem, rng: &mut Pcg64Mcg) -> Allocation {
+    let mut a = Allocation::for_problem(p);
+    let (q, y) = (p.robot_traits(), p.desired_traits());
+    for t in 0..p.tasks().len() {
+        let mut robots: Vec<usize> = (0..p.robots().len()).collect();
+        robots.shuffle(rng);
+        let mut have = vec![0.0; p.traits().len()];
+        for r in robots {
+            if (0..have.len()).all(|u| have[u] >= y.get(t, u)) {
+                break;
+            }
+            if (0..have.len()).any(|u| have[u] < y.get(t, u) && q.get(r, u) > 0.0) {
+                a.assign(TaskId::from(t), RobotId::from(r));
+                for (u, h) in have.iter_mut().enumerate() {
+                    *h += q.get(r, u);
+                }
+            }
+        }
+    }
+    a
+}
+
+#[test]
+fn tabu_against_every_order_on_random_instances() {
+    let (mut matches, mut total, mut worst) = (0, 0, 1.0f64);
+    let (mut child_matches, mut child_worst) = (0, 1.0f64);
+    for seed in 0..150u64 {
+        let mut rng = Pcg64Mcg::seed_from_u64(seed);
+        let params = RandomProblem {
+            robots: rng.gen_range(2..5),
+            tasks: rng.gen_range(2..7),
+            cells: 5,
+            building_density: 0.3,
+            precedence_density: 0.2,
+            mutex_pairs: rng.gen_range(0..3),
+            ..RandomProblem::default()
+        };
+        let (p, _) = Problem::from_file(&params.generate(seed), None).unwrap();
+        let motion = Motion::new(&p, PlannerKind::Visibility, 0);
+        let s = Scheduler::new(&p, &motion, TabuParams::default());
+        let a = random_allocation(&p, &mut rng);
+        let (Ok(schedule), Ok(best)) = (s.schedule(&a), optimal_makespan(&s, &a)) else {
+            continue; // unreachable points: nothing to compare
+        };
+        total += 1;
+        assert!(
+            schedule.makespan >= best - 1e-9,
+            "tabu {} beats the optimum {best}",
+            schedule.makespan
+        );
+        let ratio = if best > 0.0 {
+            schedule.makespan / best
+        } else {
+            1.0
+        };
+        worst = worst.max(ratio);
+        matches += usize::from(ratio < 1.0 + 1e-9);
+
+        // Incremental: remove one member of some task, schedule that parent,
+        // then add the member back through schedule_child.
+        let with_members: Vec<usize> = (0..p.tasks().len())
+            .filter(|&t| a.coalition(TaskId::from(t)).next().is_some())
+            .collect();
+        let Some(&t) = with_members.choose(&mut rng) else {
+            continue;
+        };
+        let t = TaskId::from(t);
+        let r = a.coalition(t).last().unwrap();
+        let mut parent = Allocation::for_problem(&p);
+        for x in 0..p.tasks().len() {
+            for y in a.coalition(TaskId::from(x)) {
+                if (TaskId::from(x), y) != (t, r) {
+                    parent.assign(TaskId::from(x), y);
+                }
+            }
+        }
+        let parent_schedule = s.schedule(&parent).unwrap();
+        let child = s.schedule_child(&parent, &parent_schedule, r, t).unwrap();
+        let ratio = if best > 0.0 {
+            child.makespan / best
+        } else {
+            1.0
+        };
+        assert!(child.makespan >= best - 1e-9);
+        child_worst = child_worst.max(ratio);
+        child_matches += usize::from(ratio < 1.0 + 1e-9);
+    }
+    eprintln!(
+        "tabu = optimum on {matches}/{total} instances, worst ratio {worst:.4}; incremental = optimum on {child_matches}/{total}, worst {child_worst:.4}"
+    );
+    assert!(total >= 100, "only {total} instances compared");
+    assert!(
+        matches * 10 >= total * 9,
+        "tabu matched the optimum on only {matches}/{total}"
+    );
+    assert!(
+        worst <= 1.25 && child_worst <= 1.5,
+        "worst ratios {worst}, {child_worst}"
+    );
+}
