@@ -60,6 +60,26 @@ enum Command {
         #[arg(long)]
         seed: Option<u64>,
     },
+    /// Schedule a given allocation: print an itags-solution/1 file with the
+    /// task times, robot legs and paths. Exit status 0 when solved, 1 when
+    /// the allocation has no schedule (the file then says why).
+    Schedule {
+        /// The problem file.
+        problem: PathBuf,
+        /// A JSON object from task name to the names of its robots.
+        #[arg(long)]
+        allocation: PathBuf,
+        /// lazy-prm, visibility or straight (default: the problem's solver
+        /// options, else visibility).
+        #[arg(long)]
+        planner: Option<String>,
+        /// Seed of sampling planners (default: the problem's, else 0).
+        #[arg(long)]
+        seed: Option<u64>,
+        /// Write the solution here instead of standard output.
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+    },
 }
 
 fn main() -> ExitCode {
@@ -74,7 +94,114 @@ fn main() -> ExitCode {
             planner,
             seed,
         } => path(&problem, &species, &from, &to, planner, seed),
+        Command::Schedule {
+            problem,
+            allocation,
+            planner,
+            seed,
+            output,
+        } => schedule(&problem, &allocation, planner, seed, output.as_deref()),
     }
+}
+
+/// The planner and seed: flags, else the problem's solver options, else
+/// visibility and 0.
+fn motion_choice(
+    problem: &Problem,
+    planner: Option<String>,
+    seed: Option<u64>,
+) -> Result<(PlannerKind, u64), String> {
+    let defaults = problem.solver_defaults();
+    let name = planner
+        .or(defaults.planner.clone())
+        .unwrap_or_else(|| "visibility".to_string());
+    Ok((name.parse()?, seed.or(defaults.seed).unwrap_or(0)))
+}
+
+fn write_output(text: &str, output: Option<&std::path::Path>) -> Result<(), String> {
+    match output {
+        Some(path) => {
+            std::fs::write(path, text).map_err(|e| format!("cannot write {}: {e}", path.display()))
+        }
+        None => {
+            print!("{text}");
+            Ok(())
+        }
+    }
+}
+
+fn schedule(
+    file: &std::path::Path,
+    allocation: &std::path::Path,
+    planner: Option<String>,
+    seed: Option<u64>,
+    output: Option<&std::path::Path>,
+) -> ExitCode {
+    use itags::schedule::solution::{read_allocation, solution_file, unmet_traits, unsolved_file};
+    use itags::schedule::{Scheduler, TabuParams};
+    let fail = |msg: String| {
+        eprintln!("error: {msg}");
+        ExitCode::from(EXIT_INVALID)
+    };
+    let Some(problem) = load(file) else {
+        return ExitCode::from(EXIT_INVALID);
+    };
+    let text = match std::fs::read_to_string(allocation) {
+        Ok(t) => t,
+        Err(e) => return fail(format!("cannot read {}: {e}", allocation.display())),
+    };
+    let alloc = match read_allocation(&problem, &text) {
+        Ok(a) => a,
+        Err(errors) => return fail(errors.join("\n       ")),
+    };
+    let (kind, seed) = match motion_choice(&problem, planner, seed) {
+        Ok(c) => c,
+        Err(e) => return fail(e),
+    };
+    let clock = std::time::Instant::now();
+    let motion = Motion::new(&problem, kind, seed);
+    let scheduler = Scheduler::new(&problem, &motion, TabuParams::default());
+    let unmet = unmet_traits(&problem, &alloc);
+    let mut solution = if !unmet.is_empty() {
+        let list: Vec<String> = unmet
+            .iter()
+            .map(|(t, u, need, given)| {
+                format!("task \"{t}\" needs {u} {need}, its coalition has {given}")
+            })
+            .collect();
+        unsolved_file(
+            &problem,
+            "infeasible",
+            format!(
+                "the allocation leaves requirements unmet: {}",
+                list.join("; ")
+            ),
+        )
+    } else {
+        match scheduler
+            .schedule(&alloc)
+            .and_then(|s| solution_file(&problem, &motion, &alloc, &s))
+        {
+            Ok(solution) => solution,
+            Err(e) => unsolved_file(&problem, "infeasible", e.to_string()),
+        }
+    };
+    let m = motion.stats();
+    let stats = serde_json::json!({
+        "algorithm": "schedule", "planner": kind.name(), "seed": seed,
+        "seconds": clock.elapsed().as_secs_f64(),
+        "motion_queries": m.queries, "motion_cache_hits": m.hits, "motion_seconds": m.planning_seconds,
+    });
+    solution.stats = stats.as_object().cloned().unwrap_or_default();
+    let solved = solution.status == "solved";
+    match &solution.reason {
+        Some(reason) => eprintln!("{}: {reason}", solution.status),
+        None => eprintln!("solved: makespan {:.3} s", solution.makespan.unwrap_or(0.0)),
+    }
+    if let Err(e) = write_output(&to_pretty_json(&solution), output) {
+        return fail(e);
+    }
+    ExitCode::from(if solved { EXIT_OK } else { EXIT_INVALID })
 }
 
 /// Loads a problem, printing its errors (and nothing else) when invalid.
@@ -126,15 +253,11 @@ fn path(
         (Ok(a), Ok(b)) => (a, b),
         (Err(e), _) | (_, Err(e)) => return fail(e),
     };
-    let defaults = problem.solver_defaults();
-    let name = planner
-        .or(defaults.planner.clone())
-        .unwrap_or_else(|| "visibility".to_string());
-    let kind: PlannerKind = match name.parse() {
-        Ok(k) => k,
+    let (kind, seed) = match motion_choice(&problem, planner, seed) {
+        Ok(c) => c,
         Err(e) => return fail(e),
     };
-    let motion = Motion::new(&problem, kind, seed.or(defaults.seed).unwrap_or(0));
+    let motion = Motion::new(&problem, kind, seed);
     let result = motion.plan(SpeciesId::from(sid), a, b);
     let mut out = serde_json::json!({
         "species": species, "planner": kind.name(), "from": a, "to": b,

@@ -163,3 +163,53 @@ fn path_prints_length_and_polyline_as_json() {
         .unwrap();
     assert!(String::from_utf8_lossy(&out.stderr).contains("\"1;1\" is neither X,Y nor a place"));
 }
+
+#[test]
+fn schedule_writes_a_solution_for_an_allocation() {
+    let dir = std::env::temp_dir().join(format!("itags-cli-schedule-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out_file = dir.join("tiny.solution.json");
+    let out = itags()
+        .arg("schedule")
+        .arg(examples().join("tiny.json"))
+        .arg("--allocation")
+        .arg(examples().join("allocations/tiny.json"))
+        .arg("-o")
+        .arg(&out_file)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&out_file).unwrap()).unwrap();
+    // Worked out in docs/format.md: survey [10, 14], move-crate [24, 49],
+    // clear-debris [64, 70].
+    assert_eq!(v["status"], "solved");
+    assert_eq!(v["makespan"], 70.0);
+    let starts: Vec<(String, f64)> = v["tasks"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|t| (t["name"].as_str().unwrap().to_string(), t["start"].as_f64().unwrap()))
+        .collect();
+    assert_eq!(
+        starts,
+        [("survey".to_string(), 10.0), ("move-crate".to_string(), 24.0), ("clear-debris".to_string(), 64.0)]
+    );
+    assert_eq!(v["stats"]["planner"], "straight");
+
+    // An allocation that leaves a requirement unmet is infeasible, and says why.
+    let partial = dir.join("partial.json");
+    std::fs::write(&partial, r#"{"survey": ["scout-1"], "move-crate": ["carrier-1"]}"#).unwrap();
+    let out = itags()
+        .arg("schedule")
+        .arg(examples().join("tiny.json"))
+        .arg("--allocation")
+        .arg(&partial)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["status"], "infeasible");
+    assert!(v["reason"].as_str().unwrap().contains("task \"clear-debris\""), "{v}");
+    assert!(v.get("tasks").is_none());
+    std::fs::remove_dir_all(&dir).ok();
+}
