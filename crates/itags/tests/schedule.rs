@@ -1,7 +1,7 @@
 //! The scheduler on cases worked out by hand, and against the optimum over
 //! every task order on many random small instances.
 
-use itags::domain::random::RandomProblem;
+use itags::domain::random::{random_allocation, RandomProblem};
 use itags::motion::{Motion, PlannerKind};
 use itags::problem::{Problem, RobotId, TaskId};
 use itags::schedule::{optimal_makespan, Allocation, Schedule, Scheduler, TabuParams};
@@ -205,30 +205,6 @@ fn reference_makespans_of_nsq() {
     assert_eq!(s.worst_makespan(), 2.0 * 3.0 * 5.0 / 1.0 + 17.0);
 }
 
-/// A random allocation that meets every requirement: robots in random order
-/// until the task is satisfied.
-fn random_allocation(p: &Problem, rng: &mut Pcg64Mcg) -> Allocation {
-    let mut a = Allocation::for_problem(p);
-    let (q, y) = (p.robot_traits(), p.desired_traits());
-    for t in 0..p.tasks().len() {
-        let mut robots: Vec<usize> = (0..p.robots().len()).collect();
-        robots.shuffle(rng);
-        let mut have = vec![0.0; p.traits().len()];
-        for r in robots {
-            if (0..have.len()).all(|u| have[u] >= y.get(t, u)) {
-                break;
-            }
-            if (0..have.len()).any(|u| have[u] < y.get(t, u) && q.get(r, u) > 0.0) {
-                a.assign(TaskId::from(t), RobotId::from(r));
-                for (u, h) in have.iter_mut().enumerate() {
-                    *h += q.get(r, u);
-                }
-            }
-        }
-    }
-    a
-}
-
 #[test]
 fn tabu_against_every_order_on_random_instances() {
     let (mut matches, mut total, mut worst) = (0, 0, 1.0f64);
@@ -247,7 +223,7 @@ fn tabu_against_every_order_on_random_instances() {
         let (p, _) = Problem::from_file(&params.generate(seed), None).unwrap();
         let motion = Motion::new(&p, PlannerKind::Visibility, 0);
         let s = Scheduler::new(&p, &motion, TabuParams::default());
-        let a = random_allocation(&p, &mut rng);
+        let a = random_allocation(&p, seed);
         let (Ok(schedule), Ok(best)) = (s.schedule(&a), optimal_makespan(&s, &a)) else {
             continue; // unreachable points: nothing to compare
         };

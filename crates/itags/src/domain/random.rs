@@ -107,7 +107,8 @@ impl RandomProblem {
                 at: PointSpec::At(point(&mut rng)),
             })
             .collect();
-        let team_total = |t: &str| -> f64 {
+        // The team's total of a trait, and the most one robot has.
+        let team_total = |t: &str| -> (f64, f64) {
             robots
                 .iter()
                 .map(|r| {
@@ -118,7 +119,7 @@ impl RandomProblem {
                         .find(|(k, _)| k == t)
                         .map_or(0.0, |(_, v)| *v)
                 })
-                .sum()
+                .fold((0.0, 0.0), |(sum, most), v| (sum + v, f64::max(most, v)))
         };
 
         let tasks: Vec<TaskSpec> = (0..self.tasks)
@@ -126,9 +127,12 @@ impl RandomProblem {
                 let mut requires = Vec::new();
                 for t in &traits {
                     if rng.gen_bool(0.4) || (requires.is_empty() && t == traits.last().unwrap()) {
-                        let cap = team_total(t);
+                        // About one to three robots' worth, never more than the
+                        // team has.
+                        let (cap, one) = team_total(t);
                         if cap > 0.0 {
-                            requires.push((t.clone(), round(cap * rng.gen_range(0.1..0.6))));
+                            let need = (one * rng.gen_range(0.5..2.5)).min(cap);
+                            requires.push((t.clone(), (need * 100.0).floor() / 100.0));
                         }
                     }
                 }
@@ -238,4 +242,46 @@ impl RandomProblem {
 /// Rounds to 1/100, so that generated files read well.
 fn round(v: f64) -> f64 {
     (v * 100.0).round() / 100.0
+}
+
+/// A random allocation that meets every requirement of a validated problem:
+/// for each task, robots in a seeded random order join while they add a
+/// trait the task still lacks. Deterministic for a seed.
+///
+/// ```
+/// use itags::domain::random::{random_allocation, RandomProblem};
+/// use itags::problem::Problem;
+/// let (p, _) = Problem::from_file(&RandomProblem::default().generate(3), None).unwrap();
+/// let a = random_allocation(&p, 3);
+/// assert!(itags::schedule::solution::unmet_traits(&p, &a).is_empty());
+/// ```
+pub fn random_allocation(
+    problem: &crate::problem::Problem,
+    seed: u64,
+) -> crate::schedule::Allocation {
+    use crate::problem::{RobotId, TaskId};
+    let mut rng = Pcg64Mcg::seed_from_u64(seed);
+    let mut a = crate::schedule::Allocation::for_problem(problem);
+    let (q, y) = (problem.robot_traits(), problem.desired_traits());
+    let traits = problem.traits().len();
+    for t in 0..problem.tasks().len() {
+        let mut robots: Vec<usize> = (0..problem.robots().len()).collect();
+        robots.shuffle(&mut rng);
+        let mut have = vec![0.0; traits];
+        for r in robots {
+            let lacking = |u: usize, have: &[f64]| {
+                have[u] < y.get(t, u) * (1.0 - crate::problem::TRAIT_TOLERANCE)
+            };
+            if !(0..traits).any(|u| lacking(u, &have)) {
+                break;
+            }
+            if (0..traits).any(|u| lacking(u, &have) && q.get(r, u) > 0.0) {
+                a.assign(TaskId::from(t), RobotId::from(r));
+                for (u, h) in have.iter_mut().enumerate() {
+                    *h += q.get(r, u);
+                }
+            }
+        }
+    }
+    a
 }

@@ -42,6 +42,8 @@ pub struct TabuParams {
     pub child_iterations: usize,
     /// Accept a tabu move when it beats the best makespan found.
     pub aspiration: bool,
+    /// Stop after this many iterations without a new best.
+    pub patience: usize,
 }
 
 impl Default for TabuParams {
@@ -49,8 +51,9 @@ impl Default for TabuParams {
         TabuParams {
             tenure: 5,
             iterations: 60,
-            child_iterations: 8,
+            child_iterations: 6,
             aspiration: true,
+            patience: 12,
         }
     }
 }
@@ -107,6 +110,14 @@ struct Instance<'s, 'a> {
     members: Vec<Vec<usize>>,
     /// Static duration plus the slowest member's path from `from` to `to`.
     exec: Vec<f64>,
+    /// Per robot, the slot of each task: 0 for none, i + 1 for its i-th task.
+    slot: Vec<Vec<u32>>,
+    /// Per robot, how many tasks it has.
+    count: Vec<usize>,
+    /// Per robot with k tasks, a (k + 1) x k table of travel times: from
+    /// its start (row 0) or the `to` of its task i (row i + 1) to the `from`
+    /// of its task j; NaN where the motion layer found no path.
+    legs: Vec<Vec<f64>>,
 }
 
 struct Pass {
@@ -173,10 +184,40 @@ impl<'a> Scheduler<'a> {
             exec.push(task.duration + slowest);
             members.push(m);
         }
+        let robots = self.problem.robots().len();
+        let mut slot = vec![vec![0u32; tasks.len()]; robots];
+        let mut own: Vec<Vec<usize>> = vec![Vec::new(); robots];
+        for (t, m) in members.iter().enumerate() {
+            for &r in m {
+                own[r].push(t);
+                slot[r][t] = own[r].len() as u32;
+            }
+        }
+        let legs: Vec<Vec<f64>> = own
+            .iter()
+            .enumerate()
+            .map(|(r, ts)| {
+                let k = ts.len();
+                let at = self.problem.robots()[r].at.point;
+                let mut table = Vec::with_capacity((k + 1) * k);
+                for from in std::iter::once(at).chain(ts.iter().map(|&x| tasks[x].to.point)) {
+                    for &t in ts {
+                        table.push(
+                            self.travel(r, from, tasks[t].from.point)
+                                .unwrap_or(f64::NAN),
+                        );
+                    }
+                }
+                table
+            })
+            .collect();
         Ok(Instance {
             s: self,
             members,
             exec,
+            slot,
+            count: own.iter().map(Vec::len).collect(),
+            legs,
         })
     }
 
@@ -226,8 +267,16 @@ impl<'a> Scheduler<'a> {
                 best = Some((m, o));
             }
         }
-        let (_, order) = best.expect("the parent's order is a candidate");
-        inst.tabu(order, self.params.child_iterations)
+        let (makespan, order) = best.expect("the parent's order is a candidate");
+        // More robots only add constraints: under any order the child is no
+        // shorter than the parent, so an insertion that keeps the parent's
+        // makespan is as good as the parent's search could give.
+        let iterations = if makespan <= parent.makespan {
+            0
+        } else {
+            self.params.child_iterations
+        };
+        inst.tabu(order, iterations)
     }
 
     /// sigma_best of NSQ (Eq. 3): precedence only, static durations, no
@@ -287,6 +336,23 @@ pub fn longest_path_bound(p: &Problem) -> f64 {
 }
 
 impl Instance<'_, '_> {
+    /// Travel time of robot `r` from after `prev` (None: its start) to task
+    /// `t`, or why it cannot go.
+    fn leg(&self, r: usize, prev: Option<usize>, t: usize) -> Result<f64, ScheduleError> {
+        let row = prev.map_or(0, |x| self.slot[r][x] as usize);
+        let time = self.legs[r][row * self.count[r] + self.slot[r][t] as usize - 1];
+        if time.is_nan() {
+            let p = self.s.problem;
+            let from = prev.map_or(p.robots()[r].at.point, |x| p.tasks()[x].to.point);
+            let error = self
+                .s
+                .travel(r, from, p.tasks()[t].from.point)
+                .expect_err("NaN marks a failed motion query");
+            return Err(self.motion_error(r, prev, t, error));
+        }
+        Ok(time)
+    }
+
     fn motion_error(
         &self,
         r: usize,
@@ -310,7 +376,6 @@ impl Instance<'_, '_> {
     fn forward(&self, order: &[usize]) -> Result<Pass, ScheduleError> {
         let p = self.s.problem;
         let n = order.len();
-        let tasks = p.tasks();
         let mut pos = vec![0usize; n];
         for (i, &t) in order.iter().enumerate() {
             pos[t] = i;
@@ -333,12 +398,7 @@ impl Instance<'_, '_> {
                 }
             }
             for &r in &self.members[t] {
-                let from = last[r].map_or(p.robots()[r].at.point, |x| tasks[x].to.point);
-                let travel = self
-                    .s
-                    .travel(r, from, tasks[t].from.point)
-                    .map_err(|e| self.motion_error(r, last[r], t, e))?;
-                let arrive = free[r] + travel;
+                let arrive = free[r] + self.leg(r, last[r], t)?;
                 if arrive > s {
                     (s, b) = (arrive, Bound::Robot(r, last[r]));
                 }
@@ -388,12 +448,7 @@ impl Instance<'_, '_> {
                     }
                 }
                 for &r in &self.members[t] {
-                    let from = last[r].map_or(p.robots()[r].at.point, |x| tasks[x].to.point);
-                    let travel = self
-                        .s
-                        .travel(r, from, tasks[t].from.point)
-                        .map_err(|e| self.motion_error(r, last[r], t, e))?;
-                    s = s.max(free[r] + travel);
+                    s = s.max(free[r] + self.leg(r, last[r], t)?);
                 }
                 if best.is_none_or(|(b, _)| s < b) {
                     best = Some((s, t));
@@ -488,7 +543,11 @@ impl Instance<'_, '_> {
         );
         // (x, y) -> iteration until which putting x before y again is tabu.
         let mut tabu: BTreeMap<(usize, usize), usize> = BTreeMap::new();
+        let mut last_gain = 0;
         for it in 0..iterations {
+            if it - last_gain > params.patience {
+                break;
+            }
             // (makespan, order, its pass, the reversed arc)
             type Move = (f64, Vec<usize>, Pass, (usize, usize));
             let mut chosen: Option<Move> = None;
@@ -517,6 +576,7 @@ impl Instance<'_, '_> {
             pass = next;
             if m < best.0 {
                 best = (m, current.clone(), pass.start.clone(), pass.end.clone());
+                last_gain = it;
             }
         }
         let (makespan, order, start, end) = best;
