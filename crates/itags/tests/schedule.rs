@@ -3,7 +3,7 @@
 
 use itags::domain::random::{random_allocation, RandomProblem};
 use itags::motion::{Motion, PlannerKind};
-use itags::problem::{Problem, RobotId, TaskId};
+use itags::problem::{Problem, TaskId};
 use itags::schedule::{optimal_makespan, Allocation, Schedule, Scheduler, TabuParams};
 use rand::seq::SliceRandom;
 use rand::{Rng, SeedableRng};
