@@ -80,6 +80,15 @@ enum Command {
         #[arg(short, long)]
         output: Option<PathBuf>,
     },
+    /// Check a solution against its problem, with code of its own: every
+    /// rule of a schedule, the paths against the map, traits, the makespan.
+    /// Prints each violation; exit status 0 only when there is none.
+    Verify {
+        /// The problem file.
+        problem: PathBuf,
+        /// The solution file (itags-solution/1).
+        solution: PathBuf,
+    },
 }
 
 fn main() -> ExitCode {
@@ -101,6 +110,43 @@ fn main() -> ExitCode {
             seed,
             output,
         } => schedule(&problem, &allocation, planner, seed, output.as_deref()),
+        Command::Verify { problem, solution } => verify(&problem, &solution),
+    }
+}
+
+fn verify(problem: &std::path::Path, solution: &std::path::Path) -> ExitCode {
+    let Some(p) = load(problem) else {
+        return ExitCode::from(EXIT_INVALID);
+    };
+    let name = solution.display().to_string();
+    let text = match std::fs::read_to_string(solution) {
+        Ok(t) => t,
+        Err(e) => {
+            eprintln!("error: cannot read {name}: {e}");
+            return ExitCode::from(EXIT_INVALID);
+        }
+    };
+    let file: itags::solution::SolutionFile = match serde_json::from_str(&text) {
+        Ok(f) => f,
+        Err(e) => {
+            eprintln!("{name}: error: not an itags-solution/1 file: {e}");
+            return ExitCode::from(EXIT_INVALID);
+        }
+    };
+    let violations = itags::solution::verify(&p, &file);
+    for v in &violations {
+        println!("{name}: {v}");
+    }
+    if violations.is_empty() {
+        println!("{name}: valid: makespan {}", file.makespan.unwrap_or(0.0));
+        ExitCode::from(EXIT_OK)
+    } else {
+        println!(
+            "{name}: invalid: {} violation{}",
+            violations.len(),
+            if violations.len() == 1 { "" } else { "s" }
+        );
+        ExitCode::from(EXIT_INVALID)
     }
 }
 

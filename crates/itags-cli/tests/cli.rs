@@ -178,8 +178,13 @@ fn schedule_writes_a_solution_for_an_allocation() {
         .arg(&out_file)
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&out_file).unwrap()).unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&out_file).unwrap()).unwrap();
     // Worked out in docs/format.md: survey [10, 14], move-crate [24, 49],
     // clear-debris [64, 70].
     assert_eq!(v["status"], "solved");
@@ -188,17 +193,30 @@ fn schedule_writes_a_solution_for_an_allocation() {
         .as_array()
         .unwrap()
         .iter()
-        .map(|t| (t["name"].as_str().unwrap().to_string(), t["start"].as_f64().unwrap()))
+        .map(|t| {
+            (
+                t["name"].as_str().unwrap().to_string(),
+                t["start"].as_f64().unwrap(),
+            )
+        })
         .collect();
     assert_eq!(
         starts,
-        [("survey".to_string(), 10.0), ("move-crate".to_string(), 24.0), ("clear-debris".to_string(), 64.0)]
+        [
+            ("survey".to_string(), 10.0),
+            ("move-crate".to_string(), 24.0),
+            ("clear-debris".to_string(), 64.0)
+        ]
     );
     assert_eq!(v["stats"]["planner"], "straight");
 
     // An allocation that leaves a requirement unmet is infeasible, and says why.
     let partial = dir.join("partial.json");
-    std::fs::write(&partial, r#"{"survey": ["scout-1"], "move-crate": ["carrier-1"]}"#).unwrap();
+    std::fs::write(
+        &partial,
+        r#"{"survey": ["scout-1"], "move-crate": ["carrier-1"]}"#,
+    )
+    .unwrap();
     let out = itags()
         .arg("schedule")
         .arg(examples().join("tiny.json"))
@@ -209,7 +227,57 @@ fn schedule_writes_a_solution_for_an_allocation() {
     assert_eq!(out.status.code(), Some(1));
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["status"], "infeasible");
-    assert!(v["reason"].as_str().unwrap().contains("task \"clear-debris\""), "{v}");
+    assert!(
+        v["reason"]
+            .as_str()
+            .unwrap()
+            .contains("task \"clear-debris\""),
+        "{v}"
+    );
     assert!(v.get("tasks").is_none());
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn verify_accepts_a_schedule_and_names_each_violation() {
+    let dir = std::env::temp_dir().join(format!("itags-cli-verify-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let solution = dir.join("tiny.solution.json");
+    let tiny = examples().join("tiny.json");
+    let status = itags()
+        .arg("schedule")
+        .arg(&tiny)
+        .arg("--allocation")
+        .arg(examples().join("allocations/tiny.json"))
+        .arg("-o")
+        .arg(&solution)
+        .output()
+        .unwrap()
+        .status;
+    assert!(status.success());
+    let out = itags()
+        .arg("verify")
+        .arg(&tiny)
+        .arg(&solution)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8(out.stdout).unwrap();
+    assert!(out.status.success(), "{stdout}");
+    assert!(stdout.contains("valid: makespan 70"), "{stdout}");
+
+    // move-crate starts at 24 when the scout arrives; 20 is too early, and a
+    // wrong makespan is a second violation.
+    let text = std::fs::read_to_string(&solution).unwrap();
+    let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    v["tasks"][1]["start"] = 20.0.into();
+    v["makespan"] = 60.0.into();
+    let bad = dir.join("bad.json");
+    std::fs::write(&bad, v.to_string()).unwrap();
+    let out = itags().arg("verify").arg(&tiny).arg(&bad).output().unwrap();
+    let stdout = String::from_utf8(out.stdout).unwrap();
+    assert_eq!(out.status.code(), Some(1), "{stdout}");
+    assert!(stdout.contains("arrival: robot \"scout-1\" arrives at task \"move-crate\" at 24, after it starts at 20"), "{stdout}");
+    assert!(stdout.contains("makespan"), "{stdout}");
+    assert!(stdout.contains("invalid: 2 violations"), "{stdout}");
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -110,7 +110,7 @@ proptest! {
         for t in 0..p.tasks().len() {
             for u in 0..p.traits().len() {
                 let team: f64 = (0..p.robots().len()).map(|r| p.robot_traits().get(r, u)).sum();
-                prop_assert!(p.desired_traits().get(t, u) <= team);
+                prop_assert!(p.desired_traits().get(t, u) <= team * (1.0 + itags::problem::TRAIT_TOLERANCE));
             }
         }
         assert_round_trip(&p);

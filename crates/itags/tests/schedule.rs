@@ -283,3 +283,62 @@ fn tabu_against_every_order_on_random_instances() {
         "worst ratios {worst}, {child_worst}"
     );
 }
+
+/// Every solution the scheduler writes passes the independent verifier: on
+/// many random problems with obstacles, both exact and sampling planners,
+/// from scratch and incrementally.
+#[test]
+fn every_schedule_passes_the_verifier() {
+    use itags::schedule::solution::solution_file;
+    use itags::solution::verify;
+    let mut checked = 0;
+    for seed in 0..200u64 {
+        let mut rng = Pcg64Mcg::seed_from_u64(1000 + seed);
+        let params = RandomProblem {
+            robots: rng.gen_range(1..7),
+            tasks: rng.gen_range(1..10),
+            traits: rng.gen_range(1..4),
+            cells: [0, 4, 6][seed as usize % 3],
+            building_density: 0.3,
+            precedence_density: 0.2,
+            mutex_pairs: rng.gen_range(0..3),
+            ..RandomProblem::default()
+        };
+        let (p, _) = Problem::from_file(&params.generate(seed), None).unwrap();
+        let planner = if seed % 2 == 0 {
+            PlannerKind::Visibility
+        } else {
+            PlannerKind::LazyPrm
+        };
+        let motion = Motion::new(&p, planner, seed);
+        let s = Scheduler::new(&p, &motion, TabuParams::default());
+        let a = random_allocation(&p, seed);
+        let Ok(schedule) = s.schedule(&a) else {
+            continue;
+        };
+        let file = solution_file(&p, &motion, &a, &schedule).unwrap();
+        let violations = verify(&p, &file);
+        assert!(violations.is_empty(), "seed {seed}: {violations:#?}");
+        // The file round-trips through JSON unchanged.
+        let text = itags::problem::to_pretty_json(&file);
+        assert_eq!(
+            serde_json::from_str::<itags::solution::SolutionFile>(&text).unwrap(),
+            file
+        );
+        checked += 1;
+        // A child schedule too: one more robot on the first task it is not on.
+        let extra = (0..p.tasks().len()).map(TaskId::from).find_map(|t| {
+            (0..p.robots().len())
+                .map(itags::problem::RobotId::from)
+                .find(|&r| !a.has(t, r))
+                .map(|r| (t, r))
+        });
+        if let Some((t, r)) = extra {
+            let child = s.schedule_child(&a, &schedule, r, t).unwrap();
+            let file = solution_file(&p, &motion, &a.with(t, r), &child).unwrap();
+            let violations = verify(&p, &file);
+            assert!(violations.is_empty(), "seed {seed} child: {violations:#?}");
+        }
+    }
+    assert!(checked >= 150, "only {checked} schedules checked");
+}

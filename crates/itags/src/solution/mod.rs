@@ -5,3 +5,4 @@ pub mod file;
 pub mod verify;
 
 pub use file::{Leg, RobotPlan, SolutionFile, TaskPlan, SOLUTION_FORMAT};
+pub use verify::{verify, Rule, Violation};
