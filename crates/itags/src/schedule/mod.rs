@@ -51,7 +51,7 @@ impl Default for TabuParams {
         TabuParams {
             tenure: 5,
             iterations: 60,
-            child_iterations: 6,
+            child_iterations: 2,
             aspiration: true,
             patience: 12,
         }
@@ -262,9 +262,9 @@ impl<'a> Scheduler<'a> {
         }
         let mut best: Option<(f64, Vec<usize>)> = None;
         for o in candidates {
-            let m = inst.forward(&o)?.makespan;
-            if best.as_ref().is_none_or(|(b, _)| m < *b) {
-                best = Some((m, o));
+            let limit = best.as_ref().map_or(f64::INFINITY, |b| b.0);
+            if let Some(pass) = inst.forward_within(&o, limit)? {
+                best = Some((pass.makespan, o));
             }
         }
         let (makespan, order) = best.expect("the parent's order is a candidate");
@@ -374,6 +374,14 @@ impl Instance<'_, '_> {
 
     /// Earliest times under `order` (a linear extension of precedence).
     fn forward(&self, order: &[usize]) -> Result<Pass, ScheduleError> {
+        Ok(self
+            .forward_within(order, f64::INFINITY)?
+            .expect("no limit"))
+    }
+
+    /// [`Instance::forward`], giving up (None) as soon as some task ends at
+    /// or after `limit`: such an order cannot beat a makespan of `limit`.
+    fn forward_within(&self, order: &[usize], limit: f64) -> Result<Option<Pass>, ScheduleError> {
         let p = self.s.problem;
         let n = order.len();
         let mut pos = vec![0usize; n];
@@ -405,6 +413,9 @@ impl Instance<'_, '_> {
             }
             start[t] = s;
             end[t] = s + self.exec[t];
+            if end[t] >= limit {
+                return Ok(None);
+            }
             bound[t] = b;
             for &r in &self.members[t] {
                 free[r] = end[t];
@@ -412,12 +423,12 @@ impl Instance<'_, '_> {
             }
         }
         let makespan = end.iter().copied().fold(0.0, f64::max);
-        Ok(Pass {
+        Ok(Some(Pass {
             start,
             end,
             bound,
             makespan,
-        })
+        }))
     }
 
     /// List scheduling: repeatedly the ready task that can start earliest
@@ -559,10 +570,17 @@ impl Instance<'_, '_> {
                 .into_iter()
                 .flatten()
                 {
-                    let next = self.forward(&o)?;
                     let forbidden = tabu.get(&(t, a)).is_some_and(|&until| until > it);
-                    let allowed = !forbidden || (params.aspiration && next.makespan < best.0);
-                    if allowed && chosen.as_ref().is_none_or(|c| next.makespan < c.0) {
+                    // A tabu move must beat the best (aspiration); any move
+                    // must beat the one chosen so far.
+                    let mut limit = chosen.as_ref().map_or(f64::INFINITY, |c| c.0);
+                    if forbidden {
+                        if !params.aspiration {
+                            continue;
+                        }
+                        limit = limit.min(best.0);
+                    }
+                    if let Some(next) = self.forward_within(&o, limit)? {
                         chosen = Some((next.makespan, o, next, (a, t)));
                     }
                 }
