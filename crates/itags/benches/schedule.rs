@@ -72,6 +72,24 @@ fn schedule(c: &mut Criterion) {
             .unwrap()
         })
     });
+    // As the allocation search does it: the parent prepared once for all
+    // its children.
+    let prepared = s.prepare(&parent).unwrap();
+    let it = TabuParams::default().child_iterations;
+    g.bench_function("child_prepared/20x40", |b| {
+        b.iter(|| {
+            prepared
+                .child(black_box(&parent_schedule), r, t, it)
+                .unwrap()
+        })
+    });
+    g.bench_function("child_insertion_only/20x40", |b| {
+        b.iter(|| {
+            prepared
+                .child(black_box(&parent_schedule), r, t, 0)
+                .unwrap()
+        })
+    });
     g.finish();
 }
 

@@ -160,6 +160,37 @@ impl<'a> Scheduler<'a> {
         Ok(self.motion.length(species, a, b)? / speed)
     }
 
+    /// The execution time of task `t` for robot `r` alone: the duration
+    /// plus its path from `from` to `to`.
+    fn exec_time(&self, r: usize, t: usize) -> Result<f64, ScheduleError> {
+        let task = &self.problem.tasks()[t];
+        let time = self
+            .travel(r, task.from.point, task.to.point)
+            .map_err(|error| ScheduleError::Motion {
+                robot: self.problem.robots()[r].name.clone(),
+                from: format!("the start of task \"{}\"", task.name),
+                to: format!("its end at {}", self.problem.point(task.to.point)),
+                error,
+            })?;
+        Ok(task.duration + time)
+    }
+
+    /// Robot `r`'s travel table over its tasks `own` (see [`Instance`]).
+    fn legs_of(&self, r: usize, own: &[usize]) -> Vec<f64> {
+        let tasks = self.problem.tasks();
+        let at = self.problem.robots()[r].at.point;
+        let mut table = Vec::with_capacity((own.len() + 1) * own.len());
+        for from in std::iter::once(at).chain(own.iter().map(|&x| tasks[x].to.point)) {
+            for &t in own {
+                table.push(
+                    self.travel(r, from, tasks[t].from.point)
+                        .unwrap_or(f64::NAN),
+                );
+            }
+        }
+        table
+    }
+
     fn instance(&self, alloc: &Allocation) -> Result<Instance<'_, 'a>, ScheduleError> {
         let tasks = self.problem.tasks();
         let mut members = Vec::with_capacity(tasks.len());
@@ -169,19 +200,11 @@ impl<'a> Scheduler<'a> {
                 .coalition(TaskId::from(t))
                 .map(RobotId::index)
                 .collect();
-            let mut slowest = 0.0f64;
+            let mut e = task.duration;
             for &r in &m {
-                let time = self
-                    .travel(r, task.from.point, task.to.point)
-                    .map_err(|error| ScheduleError::Motion {
-                        robot: self.problem.robots()[r].name.clone(),
-                        from: format!("the start of task \"{}\"", task.name),
-                        to: format!("its end at {}", self.problem.point(task.to.point)),
-                        error,
-                    })?;
-                slowest = slowest.max(time);
+                e = e.max(self.exec_time(r, t)?);
             }
-            exec.push(task.duration + slowest);
+            exec.push(e);
             members.push(m);
         }
         let robots = self.problem.robots().len();
@@ -193,23 +216,10 @@ impl<'a> Scheduler<'a> {
                 slot[r][t] = own[r].len() as u32;
             }
         }
-        let legs: Vec<Vec<f64>> = own
+        let legs = own
             .iter()
             .enumerate()
-            .map(|(r, ts)| {
-                let k = ts.len();
-                let at = self.problem.robots()[r].at.point;
-                let mut table = Vec::with_capacity((k + 1) * k);
-                for from in std::iter::once(at).chain(ts.iter().map(|&x| tasks[x].to.point)) {
-                    for &t in ts {
-                        table.push(
-                            self.travel(r, from, tasks[t].from.point)
-                                .unwrap_or(f64::NAN),
-                        );
-                    }
-                }
-                table
-            })
+            .map(|(r, ts)| self.legs_of(r, ts))
             .collect();
         Ok(Instance {
             s: self,
@@ -219,6 +229,12 @@ impl<'a> Scheduler<'a> {
             count: own.iter().map(Vec::len).collect(),
             legs,
         })
+    }
+
+    /// An allocation made ready for many evaluations: children derived from
+    /// it only recompute what the added robot changes.
+    pub fn prepare(&self, alloc: &Allocation) -> Result<Prepared<'_, 'a>, ScheduleError> {
+        Ok(Prepared(self.instance(alloc)?))
     }
 
     /// A schedule from scratch: list scheduling, then tabu search.
@@ -238,45 +254,8 @@ impl<'a> Scheduler<'a> {
         robot: RobotId,
         task: TaskId,
     ) -> Result<Schedule, ScheduleError> {
-        let child = parent_alloc.with(task, robot);
-        let inst = self.instance(&child)?;
-        let t = task.index();
-        let order: Vec<usize> = parent.order.iter().map(|x| x.index()).collect();
-        // Candidate orders: the parent's, and the task moved just before each
-        // task of the robot, or after its last one.
-        let robot_tasks: Vec<usize> = order
-            .iter()
-            .copied()
-            .filter(|&x| x != t && inst.members[x].contains(&robot.index()))
-            .collect();
-        let mut candidates = vec![order.clone()];
-        for &x in &robot_tasks {
-            if let Some(o) = inst.move_before(&order, t, x) {
-                candidates.push(o);
-            }
-        }
-        if let Some(&last) = robot_tasks.last() {
-            if let Some(o) = inst.move_after(&order, t, last) {
-                candidates.push(o);
-            }
-        }
-        let mut best: Option<(f64, Vec<usize>)> = None;
-        for o in candidates {
-            let limit = best.as_ref().map_or(f64::INFINITY, |b| b.0);
-            if let Some(pass) = inst.forward_within(&o, limit)? {
-                best = Some((pass.makespan, o));
-            }
-        }
-        let (makespan, order) = best.expect("the parent's order is a candidate");
-        // More robots only add constraints: under any order the child is no
-        // shorter than the parent, so an insertion that keeps the parent's
-        // makespan is as good as the parent's search could give.
-        let iterations = if makespan <= parent.makespan {
-            0
-        } else {
-            self.params.child_iterations
-        };
-        inst.tabu(order, iterations)
+        self.prepare(parent_alloc)?
+            .child(parent, robot, task, self.params.child_iterations)
     }
 
     /// sigma_best of NSQ (Eq. 3): precedence only, static durations, no
@@ -333,6 +312,104 @@ pub fn longest_path_bound(p: &Problem) -> f64 {
     };
     let diagonal = bounds.map_or(0.0, |b| b.width().hypot(b.height()));
     (diagonal + walls).max(1.0)
+}
+
+/// An allocation ready for repeated scheduling (see [`Scheduler::prepare`]).
+pub struct Prepared<'s, 'a>(Instance<'s, 'a>);
+
+impl Prepared<'_, '_> {
+    /// Improves `schedule` (of this allocation) by tabu search from its order.
+    pub fn improve(
+        &self,
+        schedule: &Schedule,
+        iterations: usize,
+    ) -> Result<Schedule, ScheduleError> {
+        self.0.tabu(
+            schedule.order.iter().map(|t| t.index()).collect(),
+            iterations,
+        )
+    }
+
+    /// The schedule of this allocation plus `robot` on `task`, from this
+    /// allocation's `parent` schedule: the task at the best position of the
+    /// robot's sequence, then at most `iterations` of tabu search.
+    pub fn child(
+        &self,
+        parent: &Schedule,
+        robot: RobotId,
+        task: TaskId,
+        iterations: usize,
+    ) -> Result<Schedule, ScheduleError> {
+        let inst = self.0.with_member(task.index(), robot.index())?;
+        let t = task.index();
+        let order: Vec<usize> = parent.order.iter().map(|x| x.index()).collect();
+        // Candidate orders: the parent's, and the task moved just before each
+        // task of the robot, or after its last one.
+        let robot_tasks: Vec<usize> = order
+            .iter()
+            .copied()
+            .filter(|&x| x != t && inst.members[x].contains(&robot.index()))
+            .collect();
+        let mut candidates = vec![order.clone()];
+        for &x in &robot_tasks {
+            if let Some(o) = inst.move_before(&order, t, x) {
+                candidates.push(o);
+            }
+        }
+        if let Some(&last) = robot_tasks.last() {
+            if let Some(o) = inst.move_after(&order, t, last) {
+                candidates.push(o);
+            }
+        }
+        let mut best: Option<(f64, Vec<usize>)> = None;
+        for o in candidates {
+            let limit = best.as_ref().map_or(f64::INFINITY, |b| b.0);
+            if let Some(pass) = inst.forward_within(&o, limit)? {
+                best = Some((pass.makespan, o));
+            }
+        }
+        let (makespan, order) = best.expect("the parent's order is a candidate");
+        // More robots only add constraints: under any order the child is no
+        // shorter than the parent, so an insertion that keeps the parent's
+        // makespan is as good as the parent's search could give.
+        let iterations = if makespan <= parent.makespan {
+            0
+        } else {
+            iterations
+        };
+        inst.tabu(order, iterations)
+    }
+}
+
+impl<'s, 'a> Instance<'s, 'a> {
+    /// This instance with robot `r` added to task `t`: only the task's
+    /// execution time and the robot's travel table change.
+    fn with_member(&self, t: usize, r: usize) -> Result<Instance<'s, 'a>, ScheduleError> {
+        let mut inst = Instance {
+            s: self.s,
+            members: self.members.clone(),
+            exec: self.exec.clone(),
+            slot: self.slot.clone(),
+            count: self.count.clone(),
+            legs: self.legs.clone(),
+        };
+        if inst.members[t].contains(&r) {
+            return Ok(inst);
+        }
+        inst.exec[t] = inst.exec[t].max(self.s.exec_time(r, t)?);
+        let m = &mut inst.members[t];
+        m.insert(m.partition_point(|&x| x < r), r);
+        // The robot's tasks in task order, renumbered.
+        let own: Vec<usize> = (0..inst.members.len())
+            .filter(|&x| inst.members[x].contains(&r))
+            .collect();
+        for (i, &x) in own.iter().enumerate() {
+            inst.slot[r][x] = i as u32 + 1;
+        }
+        inst.count[r] = own.len();
+        inst.legs[r] = self.s.legs_of(r, &own);
+        Ok(inst)
+    }
 }
 
 impl Instance<'_, '_> {
