@@ -80,6 +80,35 @@ enum Command {
         #[arg(short, long)]
         output: Option<PathBuf>,
     },
+    /// Find an allocation, schedule and paths: the main job. Prints the
+    /// solution file (stdout or -o) and a summary on stderr. Exit status 0
+    /// when solved, 1 on bad input or when infeasible, 3 when a limit ended
+    /// the run first.
+    Solve {
+        /// The problem file.
+        problem: PathBuf,
+        /// Weight of NSQ in TETAQ = (1 - alpha) APR + alpha NSQ, in [0, 1].
+        #[arg(long)]
+        alpha: Option<f64>,
+        /// itags (interleaved) or sequential (ITAGS_S).
+        #[arg(long)]
+        algorithm: Option<String>,
+        /// lazy-prm, visibility or straight.
+        #[arg(long)]
+        planner: Option<String>,
+        /// Wall-time limit in seconds.
+        #[arg(long)]
+        time_limit: Option<f64>,
+        /// Limit on expanded search nodes.
+        #[arg(long)]
+        node_limit: Option<u64>,
+        /// Seed of every random choice.
+        #[arg(long)]
+        seed: Option<u64>,
+        /// Write the solution here instead of standard output.
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+    },
     /// Check a solution against its problem, with code of its own: every
     /// rule of a schedule, the paths against the map, traits, the makespan.
     /// Prints each violation; exit status 0 only when there is none.
@@ -111,7 +140,134 @@ fn main() -> ExitCode {
             output,
         } => schedule(&problem, &allocation, planner, seed, output.as_deref()),
         Command::Verify { problem, solution } => verify(&problem, &solution),
+        Command::Solve {
+            problem,
+            alpha,
+            algorithm,
+            planner,
+            time_limit,
+            node_limit,
+            seed,
+            output,
+        } => solve(
+            &problem,
+            alpha,
+            algorithm,
+            planner,
+            time_limit,
+            node_limit,
+            seed,
+            output.as_deref(),
+        ),
     }
+}
+
+/// Exit status when a limit ended a run before it found a solution.
+const EXIT_LIMIT: u8 = 3;
+
+#[allow(clippy::too_many_arguments)]
+fn solve(
+    file: &std::path::Path,
+    alpha: Option<f64>,
+    algorithm: Option<String>,
+    planner: Option<String>,
+    time_limit: Option<f64>,
+    node_limit: Option<u64>,
+    seed: Option<u64>,
+    output: Option<&std::path::Path>,
+) -> ExitCode {
+    use itags::allocate::{SolveOptions, Solver, Status};
+    use std::io::IsTerminal;
+    let fail = |msg: String| {
+        eprintln!("error: {msg}");
+        ExitCode::from(EXIT_INVALID)
+    };
+    let Some(problem) = load(file) else {
+        return ExitCode::from(EXIT_INVALID);
+    };
+    let mut options = SolveOptions::from_problem(&problem);
+    if let Some(a) = alpha {
+        if !(0.0..=1.0).contains(&a) {
+            return fail(format!("--alpha {a} is outside [0, 1]"));
+        }
+        options.alpha = a;
+    }
+    if let Some(a) = algorithm {
+        match a.parse() {
+            Ok(a) => options.algorithm = a,
+            Err(e) => return fail(e),
+        }
+    }
+    if let Some(p) = planner {
+        match p.parse() {
+            Ok(p) => options.planner = p,
+            Err(e) => return fail(e),
+        }
+    }
+    if let Some(t) = time_limit {
+        if !(t.is_finite() && t > 0.0) {
+            return fail(format!(
+                "--time-limit {t} must be a positive number of seconds"
+            ));
+        }
+        options.time_limit = Some(std::time::Duration::from_secs_f64(t));
+    }
+    options.node_limit = node_limit.or(options.node_limit);
+    options.seed = seed.unwrap_or(options.seed);
+    let terminal = std::io::stderr().is_terminal();
+    let outcome = Solver::new(&problem, options).solve_with(|p| {
+        if terminal && p.seconds >= 1.0 {
+            eprint!(
+                "\r{:.1} s: {} expanded ({:.0}/s), {} open, best APR {:.3}   ",
+                p.seconds,
+                p.expanded,
+                p.expanded as f64 / p.seconds,
+                p.open,
+                p.best_apr
+            );
+        }
+    });
+    if terminal && outcome.stats.seconds >= 1.0 {
+        eprintln!();
+    }
+    let s = &outcome.stats;
+    match outcome.status {
+        Status::Solved => {
+            eprintln!(
+                "solved: makespan {:.3} s",
+                outcome.solution.makespan.unwrap_or(0.0)
+            );
+            if let Some(allocation) = &outcome.solution.allocation {
+                for (task, robots) in allocation {
+                    eprintln!(
+                        "  {task}: {}",
+                        if robots.is_empty() {
+                            "(no robot)".to_string()
+                        } else {
+                            robots.join(", ")
+                        }
+                    );
+                }
+            }
+        }
+        status => eprintln!(
+            "{}: {}",
+            status.name(),
+            outcome.reason.clone().unwrap_or_default()
+        ),
+    }
+    eprintln!(
+        "{:.3} s ({:.3} s scheduling, {:.3} s motion), {} nodes expanded, {} generated, {} pruned",
+        s.seconds, s.scheduling_seconds, s.motion_seconds, s.expanded, s.generated, s.pruned_motion
+    );
+    if let Err(e) = write_output(&to_pretty_json(&outcome.solution), output) {
+        return fail(e);
+    }
+    ExitCode::from(match outcome.status {
+        Status::Solved => EXIT_OK,
+        Status::Infeasible => EXIT_INVALID,
+        Status::Limit => EXIT_LIMIT,
+    })
 }
 
 fn verify(problem: &std::path::Path, solution: &std::path::Path) -> ExitCode {

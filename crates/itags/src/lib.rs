@@ -9,6 +9,7 @@
 //! - [`geometry`]: plane geometry shared by the layers and the verifier.
 //! - [`domain`]: problem generators.
 
+pub mod allocate;
 pub mod bitset;
 pub mod domain;
 pub mod geometry;
