@@ -89,7 +89,8 @@ fn reachability(problem: &Problem, motion: &Motion) -> Option<String> {
             })
             .collect();
         for (u, name) in problem.traits().iter().enumerate() {
-            let have: f64 = able.iter().map(|&r| q.get(r, u)).sum();
+            // fold from +0: an empty f64 sum is -0, which prints as "-0".
+            let have = able.iter().map(|&r| q.get(r, u)).fold(0.0, |a, b| a + b);
             if unmet(y.get(t, u), have) > 0.0 {
                 return Some(format!(
                     "task \"{}\" needs {name} {}, but the robots that can reach it have only {have}",

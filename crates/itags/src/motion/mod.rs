@@ -279,7 +279,12 @@ impl Motion {
             self.hits.fetch_add(1, Ordering::Relaxed);
             return answer;
         }
-        slot.get_or_init(|| {
+        // Exactly one caller plans each slot; one that waited for another
+        // thread's answer counts as a hit, so the counts never depend on
+        // timing.
+        let mut planned = false;
+        let answer = slot.get_or_init(|| {
+            planned = true;
             let t = Instant::now();
             let answer = entry
                 .planner
@@ -291,7 +296,11 @@ impl Motion {
             self.planning_nanos
                 .fetch_add(t.elapsed().as_nanos() as u64, Ordering::Relaxed);
             answer
-        })
+        });
+        if !planned {
+            self.hits.fetch_add(1, Ordering::Relaxed);
+        }
+        answer
     }
 
     /// Length of the path between two of the problem's points.

@@ -1228,7 +1228,10 @@ fn team_checks(
                     .unwrap_or(0),
                 trait_name,
             );
-            let total: f64 = team.iter().map(|(_, _, s)| s.traits[u]).sum();
+            let total = team
+                .iter()
+                .map(|(_, _, s)| s.traits[u])
+                .fold(0.0, |a, b| a + b);
             // Robots that did not resolve count as the best species, so that
             // the error is certain whatever they turn out to be.
             let best = species

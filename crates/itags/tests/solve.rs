@@ -1,0 +1,278 @@
+//! The allocation search end to end: every solution verifies, known
+//! coalitions are found, limits and infeasibility end runs cleanly, and the
+//! result does not depend on the number of threads.
+
+use std::time::Duration;
+
+use itags::allocate::{Algorithm, SolveOptions, Solver, Status};
+use itags::domain::random::RandomProblem;
+use itags::motion::PlannerKind;
+use itags::problem::Problem;
+use itags::solution::verify;
+use rand::{Rng, SeedableRng};
+use rand_pcg::Pcg64Mcg;
+
+fn parse(v: serde_json::Value) -> Problem {
+    Problem::parse(&v.to_string(), None)
+        .unwrap_or_else(|r| panic!("{}", r.render(None)))
+        .0
+}
+
+#[test]
+fn every_solution_verifies_on_200_random_problems() {
+    let (mut solved, mut limited) = (0, 0);
+    for seed in 0..200u64 {
+        let mut rng = Pcg64Mcg::seed_from_u64(seed);
+        let params = RandomProblem {
+            robots: rng.gen_range(2..7),
+            tasks: rng.gen_range(1..8),
+            traits: rng.gen_range(1..4),
+            cells: [0, 4, 6][seed as usize % 3],
+            building_density: 0.3,
+            precedence_density: 0.2,
+            mutex_pairs: rng.gen_range(0..2),
+            ..RandomProblem::default()
+        };
+        let (problem, _) = Problem::from_file(&params.generate(seed), None).unwrap();
+        for algorithm in [Algorithm::Itags, Algorithm::Sequential] {
+            for alpha in [0.0, 0.25, 0.5, 0.75, 1.0] {
+                if algorithm == Algorithm::Sequential && alpha != 0.5 {
+                    continue; // ITAGS_S ignores alpha
+                }
+                let options = SolveOptions {
+                    algorithm,
+                    alpha,
+                    planner: if seed % 4 == 1 {
+                        PlannerKind::LazyPrm
+                    } else {
+                        PlannerKind::Visibility
+                    },
+                    seed,
+                    node_limit: Some(400),
+                    ..SolveOptions::default()
+                };
+                let outcome = Solver::new(&problem, options).solve();
+                match outcome.status {
+                    Status::Solved => {
+                        let v = verify(&problem, &outcome.solution);
+                        assert!(
+                            v.is_empty(),
+                            "seed {seed} {algorithm:?} alpha {alpha}: {v:#?}"
+                        );
+                        assert_eq!(
+                            outcome.solution.stats["nodes_expanded"],
+                            outcome.stats.expanded
+                        );
+                        solved += 1;
+                    }
+                    Status::Limit => {
+                        assert!(outcome.solution.tasks.is_none());
+                        assert_eq!(outcome.solution.status, "limit");
+                        limited += 1;
+                    }
+                    Status::Infeasible => panic!(
+                        "seed {seed}: random problems are feasible: {:?}",
+                        outcome.reason
+                    ),
+                }
+            }
+        }
+    }
+    eprintln!("solved {solved}, limit {limited}");
+    assert!(solved >= 900, "only {solved} runs solved");
+}
+
+/// Two fires: fire-1 needs water 15 (trucks carry 10: two trucks), fire-2
+/// needs water 5 (one truck). A drone (camera) must photograph. The only
+/// minimal coalitions: fire-1 = both trucks, photo = the drone.
+#[test]
+fn hand_worked_coalitions() {
+    let p = parse(serde_json::json!({
+        "format": "itags-problem/1", "name": "fires", "traits": ["water", "camera"], "map": "open",
+        "species": [
+            {"name": "truck", "traits": {"water": 10}, "speed": 1, "space": "ground"},
+            {"name": "drone", "traits": {"camera": 1}, "speed": 5, "space": "air"}
+        ],
+        "robots": [
+            {"name": "t1", "species": "truck", "at": [0, 0]},
+            {"name": "t2", "species": "truck", "at": [10, 0]},
+            {"name": "d1", "species": "drone", "at": [0, 10]}
+        ],
+        "tasks": [
+            {"name": "fire-1", "requires": {"water": 15}, "duration": 10, "from": [5, 0]},
+            {"name": "photo", "requires": {"camera": 1}, "duration": 2, "from": [5, 5]}
+        ]
+    }));
+    for algorithm in [Algorithm::Itags, Algorithm::Sequential] {
+        for alpha in [0.0, 0.5, 1.0] {
+            let outcome = Solver::new(
+                &p,
+                SolveOptions {
+                    algorithm,
+                    alpha,
+                    planner: PlannerKind::Straight,
+                    ..SolveOptions::default()
+                },
+            )
+            .solve();
+            assert_eq!(outcome.status, Status::Solved);
+            let a = outcome.solution.allocation.clone().unwrap();
+            assert_eq!(a["fire-1"], ["t1", "t2"]);
+            assert_eq!(a["photo"], ["d1"]);
+            // Both trucks need 5 s to reach (5, 0): fire [5, 15]. The drone
+            // flies sqrt(50) / 5 s to (5, 5): photo [1.414.., 3.414..].
+            assert!((outcome.solution.makespan.unwrap() - 15.0).abs() < 1e-9);
+            assert!(verify(&p, &outcome.solution).is_empty());
+        }
+    }
+}
+
+/// With alpha = 1 the search looks at makespans only. A task that either a
+/// far fast robot or a near slow one can do alone: ITAGS with NSQ picks the
+/// coalition that finishes first, APR alone takes the first it meets.
+#[test]
+fn nsq_prefers_the_shorter_schedule() {
+    let p = parse(serde_json::json!({
+        "format": "itags-problem/1", "name": "pick", "traits": ["lift"], "map": "open",
+        "species": [
+            {"name": "slow", "traits": {"lift": 1}, "speed": 1, "space": "ground"},
+            {"name": "fast", "traits": {"lift": 1}, "speed": 10, "space": "ground"}
+        ],
+        "robots": [
+            {"name": "a-slow", "species": "slow", "at": [0, 0]},
+            {"name": "b-fast", "species": "fast", "at": [0, 0]}
+        ],
+        "tasks": [{"name": "lift", "requires": {"lift": 1}, "duration": 1, "from": [100, 0]}]
+    }));
+    let run = |alpha: f64| {
+        Solver::new(
+            &p,
+            SolveOptions {
+                alpha,
+                planner: PlannerKind::Straight,
+                ..SolveOptions::default()
+            },
+        )
+        .solve()
+    };
+    let nsq = run(1.0);
+    // b-fast: 100 / 10 = 10 s of travel, lift [10, 11].
+    assert_eq!(nsq.solution.allocation.unwrap()["lift"], ["b-fast"]);
+    assert_eq!(nsq.solution.makespan, Some(11.0));
+    // APR alone ties both children at 0 and keeps the first generated (a-slow).
+    let apr = run(0.0);
+    assert_eq!(apr.solution.allocation.unwrap()["lift"], ["a-slow"]);
+    assert_eq!(apr.solution.makespan, Some(101.0));
+}
+
+#[test]
+fn unreachable_tasks_are_infeasible_before_any_search() {
+    // The only robot with water starts outside a walled yard holding the fire.
+    let p = parse(serde_json::json!({
+        "format": "itags-problem/1", "name": "walled", "traits": ["water"],
+        "map": {"bounds": {"min": [0, 0], "max": [20, 20]}, "obstacles": [
+            {"name": "south", "polygon": [[5, 5], [15, 5], [15, 6], [5, 6]], "blocks": ["ground"]},
+            {"name": "north", "polygon": [[5, 14], [15, 14], [15, 15], [5, 15]], "blocks": ["ground"]},
+            {"name": "west", "polygon": [[5, 6], [6, 6], [6, 14], [5, 14]], "blocks": ["ground"]},
+            {"name": "east", "polygon": [[14, 6], [15, 6], [15, 14], [14, 14]], "blocks": ["ground"]}
+        ]},
+        "species": [{"name": "truck", "traits": {"water": 10}, "speed": 1, "radius": 0.5, "space": "ground"}],
+        "robots": [{"name": "t1", "species": "truck", "at": [1, 1]}],
+        "tasks": [{"name": "fire", "requires": {"water": 5}, "duration": 10, "from": [10, 10]}]
+    }));
+    let outcome = Solver::new(&p, SolveOptions::default()).solve();
+    assert_eq!(outcome.status, Status::Infeasible);
+    let reason = outcome.reason.clone().unwrap();
+    assert!(
+        reason
+            .contains("task \"fire\" needs water 5, but the robots that can reach it have only 0"),
+        "{reason}"
+    );
+    assert_eq!(outcome.stats.expanded, 0);
+    assert_eq!(outcome.solution.status, "infeasible");
+}
+
+#[test]
+fn limits_end_the_run_with_a_status() {
+    let params = RandomProblem {
+        robots: 8,
+        tasks: 12,
+        cells: 0,
+        ..RandomProblem::default()
+    };
+    let (p, _) = Problem::from_file(&params.generate(3), None).unwrap();
+    let outcome = Solver::new(
+        &p,
+        SolveOptions {
+            alpha: 1.0,
+            node_limit: Some(5),
+            ..SolveOptions::default()
+        },
+    )
+    .solve();
+    assert_eq!(outcome.status, Status::Limit);
+    assert_eq!(outcome.stats.expanded, 5);
+    assert!(outcome.reason.unwrap().contains("node limit"));
+    let outcome = Solver::new(
+        &p,
+        SolveOptions {
+            alpha: 1.0,
+            time_limit: Some(Duration::from_millis(1)),
+            ..SolveOptions::default()
+        },
+    )
+    .solve();
+    assert!(matches!(outcome.status, Status::Limit | Status::Solved));
+    let outcome = Solver::new(
+        &p,
+        SolveOptions {
+            alpha: 1.0,
+            open_limit: Some(10),
+            ..SolveOptions::default()
+        },
+    )
+    .solve();
+    assert_eq!(outcome.status, Status::Limit);
+    assert!(outcome.reason.unwrap().contains("open list"));
+}
+
+#[test]
+fn same_result_whatever_the_number_of_threads() {
+    let params = RandomProblem {
+        robots: 6,
+        tasks: 10,
+        cells: 6,
+        building_density: 0.3,
+        ..RandomProblem::default()
+    };
+    let (p, _) = Problem::from_file(&params.generate(9), None).unwrap();
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            let mut o = Solver::new(
+                &p,
+                SolveOptions {
+                    alpha: 0.5,
+                    ..SolveOptions::default()
+                },
+            )
+            .solve();
+            for key in [
+                "seconds",
+                "allocation_seconds",
+                "scheduling_seconds",
+                "motion_seconds",
+            ] {
+                o.solution.stats.remove(key);
+            }
+            itags::problem::to_pretty_json(&o.solution)
+        })
+    };
+    let one = run(1);
+    assert_eq!(one, run(2));
+    assert_eq!(one, run(3));
+    assert!(one.contains("\"status\": \"solved\""));
+}
