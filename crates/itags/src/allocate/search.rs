@@ -254,10 +254,16 @@ pub(super) fn run(
         }
 
         stats.expanded += 1;
+        let mut allocs = Vec::new();
         let candidates: Vec<(TaskId, RobotId)> = children(problem, &node.alloc)
             .into_iter()
             .filter(|&(t, r)| {
-                let fresh = seen.insert(node.alloc.with(t, r));
+                let child = node.alloc.with(t, r);
+                let fresh = !seen.contains(&child);
+                if fresh {
+                    seen.insert(child.clone());
+                    allocs.push(child);
+                }
                 stats.duplicates += u64::from(!fresh);
                 fresh
             })
@@ -281,8 +287,7 @@ pub(super) fn run(
                     .collect();
             });
         }
-        for (&(t, r), result) in candidates.iter().zip(results) {
-            let alloc = node.alloc.with(t, r);
+        for (result, alloc) in results.into_iter().zip(allocs) {
             // Summed afresh (not updated) so that a met allocation is exactly 0.
             let mismatch = trait_mismatch(problem, &alloc);
             let a = apr_of(mismatch);

@@ -1,20 +1,24 @@
-//! An allocation: the coalition of each task, as one robot bitset per task.
+//! An allocation: the coalition of each task, as one robot bitmask per task,
+//! all in one flat vector of words (one allocation, cheap to clone and hash).
 
-use crate::bitset::BitSet;
 use crate::problem::{Problem, RobotId, TaskId};
 
 /// Which robots are assigned to which task (the paper's M x N matrix A).
 /// Hash and equality over the bits give exact duplicate detection.
 #[derive(Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct Allocation {
-    coalitions: Vec<BitSet>,
+    /// Words per task.
+    stride: usize,
+    words: Vec<u64>,
 }
 
 impl Allocation {
     /// No robot on any task.
     pub fn empty(tasks: usize, robots: usize) -> Allocation {
+        let stride = robots.div_ceil(64).max(1);
         Allocation {
-            coalitions: vec![BitSet::new(robots); tasks],
+            stride,
+            words: vec![0; tasks * stride],
         }
     }
 
@@ -24,20 +28,51 @@ impl Allocation {
     }
 
     pub fn tasks(&self) -> usize {
-        self.coalitions.len()
+        self.words.len() / self.stride
     }
 
+    fn bit(&self, task: TaskId, robot: RobotId) -> (usize, u64) {
+        (
+            task.index() * self.stride + robot.index() / 64,
+            1u64 << (robot.index() % 64),
+        )
+    }
+
+    /// Adds a robot; false if it was already there.
     pub fn assign(&mut self, task: TaskId, robot: RobotId) -> bool {
-        self.coalitions[task.index()].insert(robot.index())
+        let (w, b) = self.bit(task, robot);
+        let fresh = self.words[w] & b == 0;
+        self.words[w] |= b;
+        fresh
     }
 
     pub fn has(&self, task: TaskId, robot: RobotId) -> bool {
-        self.coalitions[task.index()].contains(robot.index())
+        let (w, b) = self.bit(task, robot);
+        self.words[w] & b != 0
     }
 
     /// The robots on a task, in increasing id order.
+    ///
+    /// ```
+    /// use itags::problem::{RobotId, TaskId};
+    /// let mut a = itags::schedule::Allocation::empty(2, 70);
+    /// a.assign(TaskId(1), RobotId(69));
+    /// a.assign(TaskId(1), RobotId(3));
+    /// assert_eq!(a.coalition(TaskId(1)).collect::<Vec<_>>(), vec![RobotId(3), RobotId(69)]);
+    /// assert_eq!(a.coalition(TaskId(0)).count(), 0);
+    /// ```
     pub fn coalition(&self, task: TaskId) -> impl Iterator<Item = RobotId> + '_ {
-        self.coalitions[task.index()].iter().map(RobotId::from)
+        let row = &self.words[task.index() * self.stride..(task.index() + 1) * self.stride];
+        row.iter().enumerate().flat_map(|(wi, &w)| {
+            let mut rest = w;
+            std::iter::from_fn(move || {
+                (rest != 0).then(|| {
+                    let b = rest.trailing_zeros() as usize;
+                    rest &= rest - 1;
+                    RobotId::from(wi * 64 + b)
+                })
+            })
+        })
     }
 
     /// This allocation plus one robot on one task.
