@@ -281,3 +281,70 @@ fn verify_accepts_a_schedule_and_names_each_violation() {
     assert!(stdout.contains("invalid: 2 violations"), "{stdout}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn solve_prints_a_verified_solution_and_documented_exit_codes() {
+    let dir = std::env::temp_dir().join(format!("itags-cli-solve-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for name in ["tiny.json", "small.json", "medium.json"] {
+        let problem = examples().join(name);
+        let out = itags().arg("solve").arg(&problem).output().unwrap();
+        assert!(
+            out.status.success(),
+            "{name}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(stderr.starts_with("solved: makespan"), "{stderr}");
+        let file = dir.join(name);
+        std::fs::write(&file, &out.stdout).unwrap();
+        let v = itags()
+            .arg("verify")
+            .arg(&problem)
+            .arg(&file)
+            .output()
+            .unwrap();
+        assert!(
+            v.status.success(),
+            "{name}: {}",
+            String::from_utf8_lossy(&v.stdout)
+        );
+    }
+    // tiny: the known optimum of its description, 70 s.
+    let out = itags()
+        .arg("solve")
+        .arg(examples().join("tiny.json"))
+        .output()
+        .unwrap();
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["makespan"], 70.0);
+    assert_eq!(v["stats"]["algorithm"], "itags");
+    // A node limit: status limit, exit 3.
+    let out = itags()
+        .args([
+            "solve",
+            examples().join("medium.json").to_str().unwrap(),
+            "--alpha",
+            "1",
+            "--node-limit",
+            "3",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(3));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["status"], "limit");
+    // Bad flags are named.
+    let out = itags()
+        .args([
+            "solve",
+            examples().join("tiny.json").to_str().unwrap(),
+            "--alpha",
+            "2",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--alpha 2 is outside [0, 1]"));
+    std::fs::remove_dir_all(&dir).ok();
+}
