@@ -178,10 +178,6 @@ fn solve(
 ) -> ExitCode {
     use itags::allocate::{SolveOptions, Solver, Status};
     use std::io::IsTerminal;
-    let fail = |msg: String| {
-        eprintln!("error: {msg}");
-        ExitCode::from(EXIT_INVALID)
-    };
     let Some(problem) = load(file) else {
         return ExitCode::from(EXIT_INVALID);
     };
@@ -341,10 +337,6 @@ fn schedule(
 ) -> ExitCode {
     use itags::schedule::solution::{read_allocation, solution_file, unmet_traits, unsolved_file};
     use itags::schedule::{Scheduler, TabuParams};
-    let fail = |msg: String| {
-        eprintln!("error: {msg}");
-        ExitCode::from(EXIT_INVALID)
-    };
     let Some(problem) = load(file) else {
         return ExitCode::from(EXIT_INVALID);
     };
@@ -406,6 +398,12 @@ fn schedule(
     ExitCode::from(if solved { EXIT_OK } else { EXIT_INVALID })
 }
 
+/// Prints an error about the command's input and gives the exit status.
+fn fail(msg: String) -> ExitCode {
+    eprintln!("error: {msg}");
+    ExitCode::from(EXIT_INVALID)
+}
+
 /// Loads a problem, printing its errors (and nothing else) when invalid.
 fn load(path: &std::path::Path) -> Option<Problem> {
     match Problem::load(path) {
@@ -425,10 +423,6 @@ fn path(
     planner: Option<String>,
     seed: Option<u64>,
 ) -> ExitCode {
-    let fail = |msg: String| {
-        eprintln!("error: {msg}");
-        ExitCode::from(EXIT_INVALID)
-    };
     let Some(problem) = load(file) else {
         return ExitCode::from(EXIT_INVALID);
     };
