@@ -44,9 +44,11 @@ impl PartialOrd for Entry {
 
 /// Shortest path from `start` to `goal` over nodes `0..n`.
 ///
-/// `neighbours(u, out)` appends `(v, weight, known_valid)` for the candidate
-/// edges of `u` (`known_valid` when the edge was checked before: such edges
-/// are relaxed as in Dijkstra's algorithm, which keeps the queue small);
+/// `neighbours(u, parent, out)` appends `(v, weight, known_valid)` for the
+/// candidate edges of `u` reached from `parent` (a planner may use the parent
+/// to skip edges no shortest path takes; any it keeps are fine)
+/// (`known_valid` when the edge was checked before: such edges are relaxed
+/// as in Dijkstra's algorithm, which keeps the queue small);
 /// `valid(u, v)` says whether an edge may be used (called lazily, at most
 /// once per edge and search); `heuristic(v)` must never overestimate the
 /// remaining cost. Returns the nodes of the path and its cost.
@@ -57,7 +59,7 @@ impl PartialOrd for Entry {
 /// let edges = [(0, 1, 1.0), (1, 2, 1.0), (0, 3, 1.0), (3, 2, 1.0), (0, 2, 1.4)];
 /// let (path, cost) = lazy_astar(
 ///     4, 0, 2,
-///     |u, out: &mut Vec<(usize, f64, bool)>| {
+///     |u, _parent, out: &mut Vec<(usize, f64, bool)>| {
 ///         for &(a, b, w) in &edges {
 ///             if a == u { out.push((b, w, false)) } else if b == u { out.push((a, w, false)) }
 ///         }
@@ -71,7 +73,7 @@ pub fn lazy_astar(
     n: usize,
     start: usize,
     goal: usize,
-    mut neighbours: impl FnMut(usize, &mut Vec<(usize, f64, bool)>),
+    mut neighbours: impl FnMut(usize, Option<usize>, &mut Vec<(usize, f64, bool)>),
     mut valid: impl FnMut(usize, usize) -> bool,
     heuristic: impl Fn(usize) -> f64,
 ) -> Option<(Vec<usize>, f64)> {
@@ -103,7 +105,7 @@ pub fn lazy_astar(
             return Some((path, e.g));
         }
         buf.clear();
-        neighbours(e.node, &mut buf);
+        neighbours(e.node, (e.parent != NONE).then_some(e.parent), &mut buf);
         for &(v, w, checked) in &buf {
             let g = e.g + w;
             if closed[v] || g >= best[v] {

@@ -117,6 +117,30 @@ impl Corner {
     }
 }
 
+impl Corner {
+    /// Whether the path `before` -> corner -> `after` turns around the
+    /// blocked space at the corner (or goes straight on): the only way a
+    /// shortest path bends there. Assumes both legs are tangent.
+    pub fn wraps(&self, before: Point, after: Point) -> bool {
+        self.wraps_from(before)(after)
+    }
+
+    /// [`Corner::wraps`] for many `after` points with one `before`.
+    pub fn wraps_from(&self, before: Point) -> impl Fn(Point) -> bool {
+        let blocked = self.sector_start
+            + self.sector_width
+            + (std::f64::consts::TAU - self.sector_width) / 2.0;
+        let d1 = self.at.minus(before);
+        let left = d1.x * blocked.sin() - d1.y * blocked.cos() > 0.0;
+        let (at, len1) = (self.at, d1.dot(d1).sqrt());
+        move |after: Point| {
+            let d2 = after.minus(at);
+            let turn = d1.x * d2.y - d1.y * d2.x;
+            turn.abs() <= 1e-12 * len1 * d2.dot(d2).sqrt() || (turn > 0.0) == left
+        }
+    }
+}
+
 const ANGLE_TOLERANCE: f64 = 1e-9;
 
 /// Why a point is not free.

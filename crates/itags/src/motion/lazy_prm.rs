@@ -208,7 +208,7 @@ impl LazyPrm {
             n + 2,
             start,
             goal,
-            |u, out| {
+            |u, _, out| {
                 if u == start {
                     // Start and goal edges were checked when joining.
                     out.extend(

@@ -80,7 +80,7 @@ impl SpacePlanner for Visibility {
             n + 2,
             start,
             goal,
-            |u, out| {
+            |u, parent, out| {
                 if u == start {
                     for (j, c) in corners.iter().enumerate() {
                         if c.tangent(angle(c.at, from)) {
@@ -88,9 +88,23 @@ impl SpacePlanner for Visibility {
                         }
                     }
                 } else if u < n {
+                    let first = out.len();
                     g.neighbours(u, out);
                     if corners[u].tangent(angle(corners[u].at, to)) {
                         out.push((goal, corners[u].at.distance(to), false));
+                    }
+                    // A shortest path bends at a corner only around it: keep
+                    // the edges that turn towards the blocked side.
+                    if let Some(p) = parent {
+                        let wraps = corners[u].wraps_from(point(p));
+                        let mut kept = first;
+                        for k in first..out.len() {
+                            if wraps(point(out[k].0)) {
+                                out[kept] = out[k];
+                                kept += 1;
+                            }
+                        }
+                        out.truncate(kept);
                     }
                 }
             },
