@@ -514,3 +514,36 @@ fn lazy_prm_lengths_are_close_to_visibility_on_the_median() {
         "lazy-prm missed {not_found} reachable goals"
     );
 }
+
+#[test]
+fn lazy_prm_deadline_gives_timeout() {
+    let walls = vec![rect(9.0, 0.0, 11.0, 9.0)];
+    let space = Arc::new(FreeSpace::new(bounds(20.0, 10.0), walls, vec![], 0.2));
+    let options = itags::motion::lazy_prm::LazyPrmOptions {
+        deadline: Some(std::time::Duration::ZERO),
+        ..Default::default()
+    };
+    let prm = itags::motion::lazy_prm::LazyPrm::new(
+        space.clone(),
+        options,
+        1,
+        bounds(20.0, 10.0).unwrap(),
+    );
+    assert_eq!(
+        prm.plan(p(2.0, 2.0), p(18.0, 2.0)),
+        Err(MotionError::Timeout {
+            seconds: 0.0,
+            nodes: 0
+        })
+    );
+    // A straight line needs no search, so no deadline applies.
+    assert!(prm.plan(p(2.0, 2.0), p(2.0, 8.0)).is_ok());
+    // Without a deadline the same query goes over the wall.
+    let prm = itags::motion::lazy_prm::LazyPrm::new(
+        space,
+        Default::default(),
+        1,
+        bounds(20.0, 10.0).unwrap(),
+    );
+    assert!(prm.plan(p(2.0, 2.0), p(18.0, 2.0)).is_ok());
+}

@@ -37,6 +37,9 @@ pub struct LazyPrmOptions {
     /// Each sample is joined to this many nearest samples (and start and goal
     /// to twice as many).
     pub neighbours: usize,
+    /// Give up on a query after this long, between roadmap levels (off by
+    /// default: a deadline makes answers depend on the machine's speed).
+    pub deadline: Option<std::time::Duration>,
 }
 
 impl Default for LazyPrmOptions {
@@ -45,6 +48,7 @@ impl Default for LazyPrmOptions {
             initial_nodes: 500,
             max_nodes: 16_000,
             neighbours: 10,
+            deadline: None,
         }
     }
 }
@@ -256,8 +260,15 @@ impl SpacePlanner for LazyPrm {
         if let Some(direct) = endpoints(&self.space, from, to)? {
             return Ok(direct);
         }
+        let clock = std::time::Instant::now();
         let mut tried = 0;
         for l in 0..self.levels.len() {
+            if let Some(limit) = self.options.deadline.filter(|&d| clock.elapsed() >= d) {
+                return Err(MotionError::Timeout {
+                    seconds: limit.as_secs_f64(),
+                    nodes: tried,
+                });
+            }
             let level = self.level(l);
             if level.points.len() == tried {
                 break; // sampling is exhausted: this level is the last one again

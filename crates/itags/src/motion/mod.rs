@@ -48,6 +48,9 @@ pub enum MotionError {
     Blocked,
     /// A sampling planner gave up: the goal may be unreachable, or the way
     /// too narrow for the samples.
+    /// A planner's deadline passed first.
+    #[error("timed out after {seconds} s with a roadmap of {nodes} nodes")]
+    Timeout { seconds: f64, nodes: usize },
     #[error("no path found in a roadmap of {nodes} nodes (the goal may be unreachable, or the way too narrow for sampling; the visibility planner is exact)")]
     NotFound { nodes: usize },
 }
@@ -61,6 +64,7 @@ impl MotionError {
             MotionError::Unreachable => "unreachable",
             MotionError::Blocked => "blocked",
             MotionError::NotFound { .. } => "not-found",
+            MotionError::Timeout { .. } => "timeout",
         }
     }
 }
