@@ -109,6 +109,28 @@ enum Command {
         #[arg(short, long)]
         output: Option<PathBuf>,
     },
+    /// Generate problems: `icra2021` (the paper's emergency-response domain).
+    /// Deterministic for a seed; every problem is valid.
+    Generate {
+        /// The domain: icra2021.
+        domain: String,
+        /// How many problems.
+        #[arg(long, default_value_t = 1)]
+        count: u64,
+        /// Seed of the first problem; the others take the next seeds.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// Robots per problem, `N` or `LO..HI` (default 6..12).
+        #[arg(long)]
+        robots: Option<String>,
+        /// Tasks per problem, `N` or `LO..HI` (default 12..45).
+        #[arg(long)]
+        tasks: Option<String>,
+        /// Folder for the files (created if missing); standard output for a
+        /// single problem without it.
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Check a solution against its problem, with code of its own: every
     /// rule of a schedule, the paths against the map, traits, the makespan.
     /// Prints each violation; exit status 0 only when there is none.
@@ -140,6 +162,21 @@ fn main() -> ExitCode {
             output,
         } => schedule(&problem, &allocation, planner, seed, output.as_deref()),
         Command::Verify { problem, solution } => verify(&problem, &solution),
+        Command::Generate {
+            domain,
+            count,
+            seed,
+            robots,
+            tasks,
+            out,
+        } => generate(
+            &domain,
+            count,
+            seed,
+            robots.as_deref(),
+            tasks.as_deref(),
+            out.as_deref(),
+        ),
         Command::Solve {
             problem,
             alpha,
@@ -160,6 +197,78 @@ fn main() -> ExitCode {
             output.as_deref(),
         ),
     }
+}
+
+/// `N` or `LO..HI` (inclusive).
+fn range(text: &str, what: &str) -> Result<std::ops::RangeInclusive<usize>, String> {
+    let bad = || format!("--{what} {text:?}: give N or LO..HI, e.g. 6..12");
+    let (lo, hi) = match text.split_once("..") {
+        Some((a, b)) => (
+            a.trim().parse().map_err(|_| bad())?,
+            b.trim().parse().map_err(|_| bad())?,
+        ),
+        None => {
+            let n = text.trim().parse().map_err(|_| bad())?;
+            (n, n)
+        }
+    };
+    if lo == 0 || lo > hi {
+        return Err(bad());
+    }
+    Ok(lo..=hi)
+}
+
+fn generate(
+    domain: &str,
+    count: u64,
+    seed: u64,
+    robots: Option<&str>,
+    tasks: Option<&str>,
+    out: Option<&std::path::Path>,
+) -> ExitCode {
+    use itags::domain::icra2021::Icra2021;
+    if domain != "icra2021" {
+        return fail(format!("unknown domain \"{domain}\"; known: icra2021"));
+    }
+    let mut params = Icra2021::default();
+    if let Some(r) = robots {
+        match range(r, "robots") {
+            Ok(r) => params.robots = r,
+            Err(e) => return fail(e),
+        }
+    }
+    if let Some(t) = tasks {
+        match range(t, "tasks") {
+            Ok(t) => params.tasks = t,
+            Err(e) => return fail(e),
+        }
+    }
+    if out.is_none() && count != 1 {
+        return fail("give --out DIR to write more than one problem".to_string());
+    }
+    if let Some(dir) = out {
+        if let Err(e) = std::fs::create_dir_all(dir) {
+            return fail(format!("cannot create {}: {e}", dir.display()));
+        }
+    }
+    for s in seed..seed + count {
+        let file = params.generate(s);
+        if let Err(report) = Problem::from_file(&file, None) {
+            return fail(format!(
+                "generated problem {s} is invalid (a bug):\n{}",
+                report.render(None)
+            ));
+        }
+        let text = to_pretty_json(&file);
+        let target = out.map(|d| d.join(format!("{}.json", file.name)));
+        if let Err(e) = write_output(&text, target.as_deref()) {
+            return fail(e);
+        }
+        if let Some(t) = target {
+            eprintln!("wrote {}", t.display());
+        }
+    }
+    ExitCode::from(EXIT_OK)
 }
 
 /// Exit status when a limit ended a run before it found a solution.

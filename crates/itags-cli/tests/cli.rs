@@ -348,3 +348,50 @@ fn solve_prints_a_verified_solution_and_documented_exit_codes() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("--alpha 2 is outside [0, 1]"));
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn generate_writes_valid_deterministic_problems() {
+    let dir = std::env::temp_dir().join(format!("itags-cli-generate-{}", std::process::id()));
+    let run = |out: &std::path::Path| {
+        itags()
+            .args([
+                "generate", "icra2021", "--count", "3", "--seed", "7", "--robots", "6..8",
+                "--tasks", "12",
+            ])
+            .arg("--out")
+            .arg(out)
+            .output()
+            .unwrap()
+    };
+    assert!(run(&dir.join("a")).status.success());
+    assert!(run(&dir.join("b")).status.success());
+    for seed in 7..10 {
+        let name = format!("icra2021-{seed}.json");
+        let a = std::fs::read(dir.join("a").join(&name)).unwrap();
+        assert_eq!(
+            a,
+            std::fs::read(dir.join("b").join(&name)).unwrap(),
+            "{name} differs between runs"
+        );
+        let out = itags()
+            .arg("validate")
+            .arg("-q")
+            .arg(dir.join("a").join(&name))
+            .output()
+            .unwrap();
+        let stdout = String::from_utf8(out.stdout).unwrap();
+        assert!(
+            out.status.success() && stdout.contains("12 tasks"),
+            "{stdout}"
+        );
+    }
+    let out = itags()
+        .args(["generate", "icra2021", "--robots", "9..3"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("give N or LO..HI"));
+    let out = itags().args(["generate", "warehouse"]).output().unwrap();
+    assert!(String::from_utf8_lossy(&out.stderr).contains("unknown domain \"warehouse\""));
+    std::fs::remove_dir_all(&dir).ok();
+}

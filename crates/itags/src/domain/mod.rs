@@ -1,4 +1,5 @@
-//! Problem generators and, later, map importers.
+//! Problem generators and map generators.
 
+pub mod icra2021;
 pub mod maps;
 pub mod random;
