@@ -131,6 +131,35 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    /// Run an experiment suite over a folder of problems: one JSON line per
+    /// (problem, configuration) in the results file. Runs already in the
+    /// file are skipped, so an interrupted experiment resumes.
+    Experiment {
+        /// alpha (ITAGS with alpha 0, 0.25, 0.5, 0.75, 1), sequential (ITAGS
+        /// alpha 0.5 and ITAGS_S), or custom (only the --config ones).
+        suite: String,
+        /// Folder of problem files (*.json).
+        #[arg(long)]
+        problems: PathBuf,
+        /// The results file (JSON lines), appended to.
+        #[arg(long)]
+        out: PathBuf,
+        /// Extra configurations, `itags:ALPHA` or `sequential`; repeatable.
+        #[arg(long)]
+        config: Vec<String>,
+        /// Wall-time limit of each run, seconds.
+        #[arg(long, default_value_t = 60.0)]
+        time_limit: f64,
+        /// Open-list limit of each run (its memory bound), nodes.
+        #[arg(long, default_value_t = 2_000_000)]
+        open_limit: u64,
+        /// Runs at a time (each run also schedules in parallel).
+        #[arg(long, default_value_t = 1)]
+        jobs: usize,
+        /// Seed of every run.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+    },
     /// Check a solution against its problem, with code of its own: every
     /// rule of a schedule, the paths against the map, traits, the makespan.
     /// Prints each violation; exit status 0 only when there is none.
@@ -162,6 +191,18 @@ fn main() -> ExitCode {
             output,
         } => schedule(&problem, &allocation, planner, seed, output.as_deref()),
         Command::Verify { problem, solution } => verify(&problem, &solution),
+        Command::Experiment {
+            suite,
+            problems,
+            out,
+            config,
+            time_limit,
+            open_limit,
+            jobs,
+            seed,
+        } => experiment(
+            &suite, &problems, &out, &config, time_limit, open_limit, jobs, seed,
+        ),
         Command::Generate {
             domain,
             count,
@@ -269,6 +310,135 @@ fn generate(
         }
     }
     ExitCode::from(EXIT_OK)
+}
+
+#[allow(clippy::too_many_arguments)]
+fn experiment(
+    suite: &str,
+    dir: &std::path::Path,
+    out: &std::path::Path,
+    extra: &[String],
+    time_limit: f64,
+    open_limit: u64,
+    jobs: usize,
+    seed: u64,
+) -> ExitCode {
+    use itags::experiment::{run, Config, Record, RunLimits, Suite};
+    use rayon::prelude::*;
+    use std::io::Write;
+    let mut configs = if suite == "custom" {
+        Vec::new()
+    } else {
+        match suite.parse::<Suite>() {
+            Ok(s) => s.configs(),
+            Err(e) => return fail(format!("{e}, or custom")),
+        }
+    };
+    for c in extra {
+        match Config::parse(c) {
+            Ok(c) => configs.push(c),
+            Err(e) => return fail(e),
+        }
+    }
+    if configs.is_empty() {
+        return fail("no configuration: give a suite or --config".to_string());
+    }
+    if !(time_limit.is_finite() && time_limit > 0.0) {
+        return fail(format!("--time-limit {time_limit} must be positive"));
+    }
+    let mut files: Vec<PathBuf> = match std::fs::read_dir(dir) {
+        Ok(entries) => entries
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| p.extension().is_some_and(|x| x == "json"))
+            .collect(),
+        Err(e) => return fail(format!("cannot read {}: {e}", dir.display())),
+    };
+    files.sort();
+    let mut problems = Vec::new();
+    for f in &files {
+        match load(f) {
+            Some(p) => problems.push((
+                f.file_stem()
+                    .unwrap_or_default()
+                    .to_string_lossy()
+                    .to_string(),
+                p,
+            )),
+            None => return fail(format!("{} is not a valid problem", f.display())),
+        }
+    }
+    // Runs already recorded are skipped.
+    let done: std::collections::BTreeSet<(String, String)> = std::fs::read_to_string(out)
+        .unwrap_or_default()
+        .lines()
+        .filter_map(|l| serde_json::from_str::<Record>(l).ok())
+        .map(|r| (r.problem, r.config))
+        .collect();
+    let runs: Vec<(usize, &Config)> = (0..problems.len())
+        .flat_map(|i| configs.iter().map(move |c| (i, c)))
+        .filter(|(i, c)| !done.contains(&(problems[*i].0.clone(), c.name.clone())))
+        .collect();
+    eprintln!(
+        "{} problems x {} configurations: {} runs to do, {} already in {}",
+        problems.len(),
+        configs.len(),
+        runs.len(),
+        done.len(),
+        out.display()
+    );
+    let file = match std::fs::OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(out)
+    {
+        Ok(f) => std::sync::Mutex::new(f),
+        Err(e) => return fail(format!("cannot open {}: {e}", out.display())),
+    };
+    let limits = RunLimits {
+        time: std::time::Duration::from_secs_f64(time_limit),
+        open: open_limit,
+    };
+    let clock = std::time::Instant::now();
+    let finished = std::sync::atomic::AtomicUsize::new(0);
+    let pool = match rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs.max(1))
+        .build()
+    {
+        Ok(p) => p,
+        Err(e) => return fail(format!("cannot start {jobs} jobs: {e}")),
+    };
+    let total = runs.len();
+    let terminal = std::io::IsTerminal::is_terminal(&std::io::stderr());
+    let failed: Vec<String> = pool.install(|| {
+        runs.par_iter()
+            .filter_map(|&(i, config)| {
+                let (name, problem) = &problems[i];
+                let record = run(name, problem, config, limits, seed);
+                let line = serde_json::to_string(&record).expect("records serialise");
+                let written = writeln!(file.lock().expect("writers never panic"), "{line}");
+                let n = finished.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+                let elapsed = clock.elapsed().as_secs_f64();
+                let eta = elapsed / n as f64 * (total - n) as f64;
+                if terminal {
+                    eprint!("\r{n}/{total} runs, {elapsed:.0} s, about {eta:.0} s to go   ");
+                }
+                written
+                    .err()
+                    .map(|e| format!("cannot write {}: {e}", out.display()))
+            })
+            .collect()
+    });
+    if terminal && total > 0 {
+        eprintln!();
+    }
+    eprintln!(
+        "{total} runs done in {:.1} s",
+        clock.elapsed().as_secs_f64()
+    );
+    match failed.into_iter().next() {
+        Some(e) => fail(e),
+        None => ExitCode::from(EXIT_OK),
+    }
 }
 
 /// Exit status when a limit ended a run before it found a solution.

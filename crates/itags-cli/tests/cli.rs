@@ -395,3 +395,74 @@ fn generate_writes_valid_deterministic_problems() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("unknown domain \"warehouse\""));
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn experiment_writes_a_line_per_run_and_resumes() {
+    let dir = std::env::temp_dir().join(format!("itags-cli-experiment-{}", std::process::id()));
+    let problems = dir.join("problems");
+    let gen = itags()
+        .args([
+            "generate", "icra2021", "--count", "2", "--robots", "6", "--tasks", "12..13", "--out",
+        ])
+        .arg(&problems)
+        .output()
+        .unwrap();
+    assert!(gen.status.success());
+    let results = dir.join("results.jsonl");
+    let run = |extra: &[&str]| {
+        itags()
+            .args(["experiment", "sequential", "--problems"])
+            .arg(&problems)
+            .arg("--out")
+            .arg(&results)
+            .args(["--time-limit", "30"])
+            .args(extra)
+            .output()
+            .unwrap()
+    };
+    let out = run(&[]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let lines: Vec<serde_json::Value> = std::fs::read_to_string(&results)
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(lines.len(), 4, "2 problems x (itags-a0.5, sequential)");
+    let mut keys: Vec<(String, String)> = lines
+        .iter()
+        .map(|l| {
+            (
+                l["problem"].as_str().unwrap().to_string(),
+                l["config"].as_str().unwrap().to_string(),
+            )
+        })
+        .collect();
+    keys.sort();
+    assert_eq!(
+        keys[0],
+        ("icra2021-0".to_string(), "itags-a0.5".to_string())
+    );
+    assert_eq!(
+        keys[3],
+        ("icra2021-1".to_string(), "sequential".to_string())
+    );
+    assert!(lines
+        .iter()
+        .all(|l| l["status"] == "solved" && l["makespan"].as_f64().unwrap() > 0.0));
+    // Again with one more configuration: only its two runs are added.
+    let out = run(&["--config", "itags:0.25"]);
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("2 runs to do"),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(
+        std::fs::read_to_string(&results).unwrap().lines().count(),
+        6
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}

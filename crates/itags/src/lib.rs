@@ -12,6 +12,7 @@
 pub mod allocate;
 pub mod bitset;
 pub mod domain;
+pub mod experiment;
 pub mod geometry;
 pub mod motion;
 pub mod problem;
