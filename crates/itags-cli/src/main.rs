@@ -160,6 +160,15 @@ enum Command {
         #[arg(long, default_value_t = 0)]
         seed: u64,
     },
+    /// Tables of an experiment's results: solved %, and per metric the
+    /// median, mean and median ratio to a baseline configuration.
+    Report {
+        /// The results file (JSON lines) of `itags experiment`.
+        results: PathBuf,
+        /// The configuration others are compared with (default: itags-a0.5).
+        #[arg(long, default_value = "itags-a0.5")]
+        baseline: String,
+    },
     /// Check a solution against its problem, with code of its own: every
     /// rule of a schedule, the paths against the map, traits, the makespan.
     /// Prints each violation; exit status 0 only when there is none.
@@ -191,6 +200,7 @@ fn main() -> ExitCode {
             output,
         } => schedule(&problem, &allocation, planner, seed, output.as_deref()),
         Command::Verify { problem, solution } => verify(&problem, &solution),
+        Command::Report { results, baseline } => report(&results, &baseline),
         Command::Experiment {
             suite,
             problems,
@@ -439,6 +449,38 @@ fn experiment(
         Some(e) => fail(e),
         None => ExitCode::from(EXIT_OK),
     }
+}
+
+fn report(results: &std::path::Path, baseline: &str) -> ExitCode {
+    let text = match std::fs::read_to_string(results) {
+        Ok(t) => t,
+        Err(e) => return fail(format!("cannot read {}: {e}", results.display())),
+    };
+    let mut records = Vec::new();
+    for (i, line) in text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty())
+    {
+        match serde_json::from_str::<itags::experiment::Record>(line) {
+            Ok(r) => records.push(r),
+            Err(e) => {
+                return fail(format!(
+                    "{}:{}: not a result record: {e}",
+                    results.display(),
+                    i + 1
+                ))
+            }
+        }
+    }
+    if !records.iter().any(|r| r.config == baseline) {
+        return fail(format!(
+            "no run of the baseline configuration \"{baseline}\" in {}",
+            results.display()
+        ));
+    }
+    print!("{}", itags::experiment::report(&records, baseline));
+    ExitCode::from(EXIT_OK)
 }
 
 /// Exit status when a limit ended a run before it found a solution.

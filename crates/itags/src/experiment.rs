@@ -162,3 +162,105 @@ pub fn run(name: &str, problem: &Problem, config: &Config, limits: RunLimits, se
         nodes_pruned: s.pruned_motion,
     }
 }
+
+/// The metrics a report tabulates: name, and the value of a solved run.
+const METRICS: &[(&str, fn(&Record) -> f64)] = &[
+    ("makespan", |r| r.makespan.unwrap_or(f64::NAN)),
+    ("seconds", |r| r.seconds),
+    ("allocation + scheduling seconds", |r| {
+        r.allocation_seconds + r.scheduling_seconds
+    }),
+    ("nodes expanded", |r| r.nodes_expanded as f64),
+    ("nodes generated", |r| r.nodes_generated as f64),
+];
+
+fn median(mut v: Vec<f64>) -> f64 {
+    if v.is_empty() {
+        return f64::NAN;
+    }
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        (v[n / 2 - 1] + v[n / 2]) / 2.0
+    }
+}
+
+/// A Markdown report of experiment records: per configuration the share
+/// solved, then per metric the median and mean over solved runs and, as in
+/// the paper's Fig. 4 and 5, the median over problems of
+/// value / baseline value - 1 (0 is the baseline; above is larger), on the
+/// problems both solved. Configurations appear in first-seen order.
+///
+/// ```
+/// use itags::experiment::{report, Record};
+/// let rec = |config: &str, problem: &str, makespan: f64| Record {
+///     problem: problem.into(), config: config.into(), algorithm: "itags".into(), alpha: 0.5,
+///     status: "solved".into(), makespan: Some(makespan), reason: None, robots: 2, tasks: 3,
+///     seconds: 1.0, allocation_seconds: 0.5, scheduling_seconds: 0.5, motion_seconds: 0.1,
+///     nodes_expanded: 10, nodes_generated: 20, nodes_evaluated: 20, nodes_pruned: 0,
+/// };
+/// let records = [rec("a", "p1", 100.0), rec("b", "p1", 150.0), rec("a", "p2", 10.0), rec("b", "p2", 10.0)];
+/// let text = report(&records, "a");
+/// assert!(text.contains("| b | 2 | 100.0 |"));
+/// assert!(text.contains("| b | 80.000 | 80.000 | +0.250 |"), "{text}");
+/// ```
+pub fn report(records: &[Record], baseline: &str) -> String {
+    let mut configs: Vec<&str> = Vec::new();
+    for r in records {
+        if !configs.contains(&r.config.as_str()) {
+            configs.push(&r.config);
+        }
+    }
+    fn solved<'r>(records: &'r [Record], c: &'r str) -> impl Iterator<Item = &'r Record> + 'r {
+        records
+            .iter()
+            .filter(move |r| r.config == c && r.status == "solved")
+    }
+    let mut out = String::from("| configuration | runs | solved % |\n|---|---|---|\n");
+    for c in &configs {
+        let runs = records.iter().filter(|r| r.config == *c).count();
+        out.push_str(&format!(
+            "| {c} | {runs} | {:.1} |\n",
+            100.0 * solved(records, c).count() as f64 / runs as f64
+        ));
+    }
+    for (name, value) in METRICS {
+        out.push_str(&format!(
+            "\n### {name}\n\n| configuration | median | mean | vs {baseline} (median of ratio - 1) |\n|---|---|---|---|\n"
+        ));
+        for c in &configs {
+            let values: Vec<f64> = solved(records, c).map(value).collect();
+            let mean = values.iter().sum::<f64>() / values.len().max(1) as f64;
+            let ratios: Vec<f64> = solved(records, c)
+                .filter_map(|r| {
+                    let b = solved(records, baseline).find(|b| b.problem == r.problem)?;
+                    let (v, bv) = (value(r), value(b));
+                    (bv > 0.0).then(|| v / bv - 1.0)
+                })
+                .collect();
+            let vs = if ratios.is_empty() {
+                "-".to_string()
+            } else {
+                format!("{:+.3}", median(ratios))
+            };
+            out.push_str(&format!(
+                "| {c} | {} | {} | {vs} |\n",
+                fmt(median(values)),
+                fmt(mean)
+            ));
+        }
+    }
+    out
+}
+
+fn fmt(v: f64) -> String {
+    if v.is_nan() {
+        "-".to_string()
+    } else if v.abs() >= 100.0 {
+        format!("{v:.0}")
+    } else {
+        format!("{v:.3}")
+    }
+}
