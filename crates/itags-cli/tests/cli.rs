@@ -464,5 +464,24 @@ fn experiment_writes_a_line_per_run_and_resumes() {
         std::fs::read_to_string(&results).unwrap().lines().count(),
         6
     );
+    // The report has a row per configuration in each table.
+    let out = itags().arg("report").arg(&results).output().unwrap();
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(out.status.success(), "{text}");
+    assert!(
+        text.contains("| itags-a0.5 | 2 | 100.0 |") && text.contains("| sequential | 2 | 100.0 |"),
+        "{text}"
+    );
+    assert!(
+        text.contains("### makespan") && text.contains("### nodes expanded"),
+        "{text}"
+    );
+    let out = itags()
+        .arg("report")
+        .arg(&results)
+        .args(["--baseline", "nope"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -164,7 +164,10 @@ pub fn run(name: &str, problem: &Problem, config: &Config, limits: RunLimits, se
 }
 
 /// The metrics a report tabulates: name, and the value of a solved run.
-const METRICS: &[(&str, fn(&Record) -> f64)] = &[
+/// A metric's value for one run.
+type Metric = fn(&Record) -> f64;
+
+const METRICS: &[(&str, Metric)] = &[
     ("makespan", |r| r.makespan.unwrap_or(f64::NAN)),
     ("seconds", |r| r.seconds),
     ("allocation + scheduling seconds", |r| {
