@@ -235,7 +235,11 @@ pub fn report(records: &[Record], baseline: &str) -> String {
         ));
         for c in &configs {
             let values: Vec<f64> = solved(records, c).map(value).collect();
-            let mean = values.iter().sum::<f64>() / values.len().max(1) as f64;
+            let mean = if values.is_empty() {
+                f64::NAN
+            } else {
+                values.iter().sum::<f64>() / values.len() as f64
+            };
             let ratios: Vec<f64> = solved(records, c)
                 .filter_map(|r| {
                     let b = solved(records, baseline).find(|b| b.problem == r.problem)?;
