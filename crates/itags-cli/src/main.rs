@@ -169,6 +169,16 @@ enum Command {
         #[arg(long, default_value = "itags-a0.5")]
         baseline: String,
     },
+    /// Draw a problem (and a solution: paths and a Gantt chart) as SVG.
+    Render {
+        /// The problem file.
+        problem: PathBuf,
+        /// A solution of it (optional).
+        solution: Option<PathBuf>,
+        /// The picture to write (.svg).
+        #[arg(short, long)]
+        output: PathBuf,
+    },
     /// Check a solution against its problem, with code of its own: every
     /// rule of a schedule, the paths against the map, traits, the makespan.
     /// Prints each violation; exit status 0 only when there is none.
@@ -200,6 +210,11 @@ fn main() -> ExitCode {
             output,
         } => schedule(&problem, &allocation, planner, seed, output.as_deref()),
         Command::Verify { problem, solution } => verify(&problem, &solution),
+        Command::Render {
+            problem,
+            solution,
+            output,
+        } => render_picture(&problem, solution.as_deref(), &output),
         Command::Report { results, baseline } => report(&results, &baseline),
         Command::Experiment {
             suite,
@@ -481,6 +496,37 @@ fn report(results: &std::path::Path, baseline: &str) -> ExitCode {
     }
     print!("{}", itags::experiment::report(&records, baseline));
     ExitCode::from(EXIT_OK)
+}
+
+fn render_picture(
+    problem: &std::path::Path,
+    solution: Option<&std::path::Path>,
+    output: &std::path::Path,
+) -> ExitCode {
+    if output.extension().is_none_or(|e| e != "svg") {
+        return fail(format!(
+            "{}: only SVG output is available (PNG is not yet); name the file .svg",
+            output.display()
+        ));
+    }
+    let Some(p) = load(problem) else {
+        return ExitCode::from(EXIT_INVALID);
+    };
+    let solution = match solution {
+        None => None,
+        Some(path) => match std::fs::read_to_string(path)
+            .map_err(|e| e.to_string())
+            .and_then(|t| {
+                serde_json::from_str::<itags::solution::SolutionFile>(&t).map_err(|e| e.to_string())
+            }) {
+            Ok(s) => Some(s),
+            Err(e) => return fail(format!("{}: {e}", path.display())),
+        },
+    };
+    match write_output(&itags::render::svg(&p, solution.as_ref()), Some(output)) {
+        Ok(()) => ExitCode::from(EXIT_OK),
+        Err(e) => fail(e),
+    }
 }
 
 /// Exit status when a limit ended a run before it found a solution.

@@ -16,5 +16,6 @@ pub mod experiment;
 pub mod geometry;
 pub mod motion;
 pub mod problem;
+pub mod render;
 pub mod schedule;
 pub mod solution;

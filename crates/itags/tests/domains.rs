@@ -77,3 +77,43 @@ fn icra2021_problems_solve_and_verify() {
         assert!(verify(&p, &outcome.solution).is_empty());
     }
 }
+
+#[test]
+fn render_draws_every_obstacle_robot_task_and_leg() {
+    let path = std::path::Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../examples/small.json"
+    ));
+    let (p, _) = Problem::load(path).unwrap();
+    let outcome = Solver::new(&p, SolveOptions::default()).solve();
+    let svg = itags::render::svg(&p, Some(&outcome.solution));
+    let count = |needle: &str| svg.matches(needle).count();
+    let itags::problem::Map::Polygons(m) = p.map() else {
+        panic!()
+    };
+    assert_eq!(count("<polygon "), m.obstacles.len() + m.regions.len());
+    assert_eq!(count("<circle "), p.robots().len());
+    assert_eq!(count("<title>task "), p.tasks().len());
+    let legs: usize = outcome
+        .solution
+        .robots
+        .iter()
+        .flatten()
+        .map(|r| r.legs.len())
+        .sum();
+    assert!(count("<polyline ") >= legs);
+    // Gantt: one task bar per (task, member).
+    let members: usize = outcome
+        .solution
+        .tasks
+        .iter()
+        .flatten()
+        .map(|t| t.coalition.len())
+        .sum();
+    assert_eq!(count("height=\"14\""), members);
+    assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
+    // Without a solution: no paths, no chart.
+    let plain = itags::render::svg(&p, None);
+    assert_eq!(plain.matches("<polyline ").count(), 0);
+    assert!(!plain.contains("schedule (makespan"));
+}

@@ -1,0 +1,257 @@
+//! Pictures of problems and solutions as SVG: the map (bounds, regions and
+//! obstacles per space), robot starts, task sites and, with a solution, each
+//! robot's paths in its own colour and a Gantt chart (a row per robot:
+//! travel and task bars, the makespan line).
+//!
+//! ```
+//! let (p, _) = itags::problem::Problem::load(std::path::Path::new("../../examples/small.json")).unwrap();
+//! let svg = itags::render::svg(&p, None);
+//! assert!(svg.starts_with("<svg") && svg.contains("town-hall"));
+//! ```
+
+use std::fmt::Write;
+
+use crate::geometry::{Point, Rect};
+use crate::problem::{Map, Problem};
+use crate::solution::SolutionFile;
+
+const MAP_WIDTH: f64 = 800.0;
+const MARGIN: f64 = 20.0;
+const ROW: f64 = 22.0;
+
+/// A distinct colour per index (golden-angle hues).
+fn colour(i: usize) -> String {
+    format!("hsl({:.0}, 70%, 42%)", (i as f64 * 137.508) % 360.0)
+}
+
+fn escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+/// The picture of `problem`, with `solution`'s paths and Gantt chart when
+/// given.
+pub fn svg(problem: &Problem, solution: Option<&SolutionFile>) -> String {
+    let (geometry, bounds) = match problem.map() {
+        Map::Open => (None, None),
+        Map::Polygons(m) | Map::File { geometry: m, .. } => (Some(m), Some(m.bounds)),
+    };
+    let mut all: Vec<Point> = problem.points().to_vec();
+    if let Some(s) = solution {
+        for r in s.robots.iter().flatten() {
+            for leg in &r.legs {
+                all.extend(leg.path.iter().copied());
+            }
+        }
+    }
+    let view = bounds
+        .or_else(|| {
+            Rect::around(all.iter().copied())
+                .map(|r| r.expanded(r.width().max(r.height()).max(1.0) * 0.05))
+        })
+        .unwrap_or(Rect {
+            min: Point::new(0.0, 0.0),
+            max: Point::new(1.0, 1.0),
+        });
+    let scale = MAP_WIDTH / view.width().max(1e-9);
+    let map_height = view.height() * scale;
+    // Map y grows upwards; SVG y downwards.
+    let x = |p: Point| MARGIN + (p.x - view.min.x) * scale;
+    let y = |p: Point| MARGIN + (view.max.y - p.y) * scale;
+    let ring = |pts: &[Point]| {
+        pts.iter()
+            .map(|&p| format!("{:.2},{:.2}", x(p), y(p)))
+            .collect::<Vec<_>>()
+            .join(" ")
+    };
+
+    let robots = problem.robots().len();
+    let gantt_height = solution.map_or(0.0, |_| 40.0 + ROW * robots as f64);
+    let (width, height) = (
+        MAP_WIDTH + 2.0 * MARGIN,
+        map_height + 2.0 * MARGIN + gantt_height,
+    );
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{width:.0}" height="{height:.0}" viewBox="0 0 {width:.0} {height:.0}" font-family="sans-serif" font-size="10">"#
+    );
+    let _ = writeln!(out, r#"<title>{}</title>"#, escape(problem.name()));
+    let _ = writeln!(
+        out,
+        r##"<rect width="100%" height="100%" fill="#ffffff"/>"##
+    );
+    let _ = writeln!(
+        out,
+        r##"<rect x="{MARGIN}" y="{MARGIN}" width="{:.2}" height="{map_height:.2}" fill="#f7f7f2" stroke="#555"/>"##,
+        view.width() * scale
+    );
+    if let Some(m) = geometry {
+        for r in &m.regions {
+            let _ = writeln!(
+                out,
+                r##"<polygon points="{}" fill="#dcdcdc" stroke="#c8c8c8" stroke-width="0.5"/>"##,
+                ring(&r.polygon)
+            );
+        }
+        for (i, o) in m.obstacles.iter().enumerate() {
+            let blocks_air = o
+                .blocks
+                .iter()
+                .any(|s| problem.spaces()[s.index()] == "air");
+            let fill = if blocks_air { "#5a4040" } else { "#8a8a8a" };
+            let name = o.name.clone().unwrap_or_else(|| format!("obstacle {i}"));
+            let spaces: Vec<&str> = o
+                .blocks
+                .iter()
+                .map(|s| problem.spaces()[s.index()].as_str())
+                .collect();
+            let _ = writeln!(
+                out,
+                r##"<polygon points="{}" fill="{fill}" stroke="#333" stroke-width="0.5"><title>{} (blocks {})</title></polygon>"##,
+                ring(&o.polygon),
+                escape(&name),
+                escape(&spaces.join(", "))
+            );
+        }
+    }
+    // Paths under the markers.
+    if let Some(s) = solution {
+        for (i, r) in s.robots.iter().flatten().enumerate() {
+            let c = problem.robot_by_name(&r.name).map_or(i, |id| id.index());
+            for leg in &r.legs {
+                let _ = writeln!(
+                    out,
+                    r#"<polyline points="{}" fill="none" stroke="{}" stroke-width="1.5" stroke-opacity="0.8"><title>{} to {}</title></polyline>"#,
+                    ring(&leg.path),
+                    colour(c),
+                    escape(&r.name),
+                    escape(&leg.to_task)
+                );
+            }
+        }
+        for t in s.tasks.iter().flatten() {
+            for (robot, path) in &t.paths {
+                if path.len() > 1 {
+                    let c = problem.robot_by_name(robot).map_or(0, |id| id.index());
+                    let _ = writeln!(
+                        out,
+                        r#"<polyline points="{}" fill="none" stroke="{}" stroke-width="2.5" stroke-dasharray="4 2"/>"#,
+                        ring(path),
+                        colour(c)
+                    );
+                }
+            }
+        }
+    }
+    for t in problem.tasks() {
+        let (a, b) = (problem.point(t.from.point), problem.point(t.to.point));
+        if a != b {
+            let _ = writeln!(
+                out,
+                r##"<line x1="{:.2}" y1="{:.2}" x2="{:.2}" y2="{:.2}" stroke="#b06000" stroke-width="0.8" stroke-dasharray="2 2"/>"##,
+                x(a),
+                y(a),
+                x(b),
+                y(b)
+            );
+        }
+        let _ = writeln!(
+            out,
+            r##"<rect x="{:.2}" y="{:.2}" width="7" height="7" fill="#e08000" stroke="#603000"><title>task {}</title></rect>"##,
+            x(a) - 3.5,
+            y(a) - 3.5,
+            escape(&t.name)
+        );
+    }
+    for (i, r) in problem.robots().iter().enumerate() {
+        let p = problem.point(r.at.point);
+        let _ = writeln!(
+            out,
+            r##"<circle cx="{:.2}" cy="{:.2}" r="4" fill="{}" stroke="#000" stroke-width="0.5"><title>robot {} ({})</title></circle>"##,
+            x(p),
+            y(p),
+            colour(i),
+            escape(&r.name),
+            escape(&problem.species()[r.species.index()].name)
+        );
+    }
+    for pl in problem
+        .places()
+        .iter()
+        .filter(|pl| !pl.from_map || problem.places().len() < 40)
+    {
+        let p = problem.point(pl.point);
+        let _ = writeln!(
+            out,
+            r##"<text x="{:.2}" y="{:.2}" fill="#222">{}</text>"##,
+            x(p) + 5.0,
+            y(p) - 5.0,
+            escape(&pl.name)
+        );
+    }
+    if let Some(s) = solution {
+        gantt(&mut out, problem, s, map_height + 2.0 * MARGIN);
+    }
+    out.push_str("</svg>\n");
+    out
+}
+
+/// A row per robot below the map: thin bars for travel, thick for tasks.
+fn gantt(out: &mut String, problem: &Problem, s: &SolutionFile, top: f64) {
+    let makespan = s.makespan.unwrap_or(0.0).max(1e-9);
+    let (left, width) = (MARGIN + 90.0, MAP_WIDTH - 90.0);
+    let t = |time: f64| left + time / makespan * width;
+    let _ = writeln!(
+        out,
+        r##"<text x="{MARGIN}" y="{:.1}" font-weight="bold">schedule (makespan {makespan:.1} s)</text>"##,
+        top + 12.0
+    );
+    let tasks: std::collections::BTreeMap<&str, (f64, f64)> = s
+        .tasks
+        .iter()
+        .flatten()
+        .map(|p| (p.name.as_str(), (p.start, p.end)))
+        .collect();
+    for (row, r) in problem.robots().iter().enumerate() {
+        let y = top + 24.0 + ROW * row as f64;
+        let _ = writeln!(
+            out,
+            r#"<text x="{MARGIN}" y="{:.1}">{}</text>"#,
+            y + 12.0,
+            escape(&r.name)
+        );
+        let plan = s.robots.iter().flatten().find(|p| p.name == r.name);
+        for leg in plan.map(|p| p.legs.as_slice()).unwrap_or(&[]) {
+            let _ = writeln!(
+                out,
+                r#"<rect x="{:.2}" y="{:.1}" width="{:.2}" height="4" fill="{}" opacity="0.5"/>"#,
+                t(leg.depart),
+                y + 7.0,
+                (t(leg.arrive) - t(leg.depart)).max(0.5),
+                colour(row)
+            );
+            if let Some(&(start, end)) = tasks.get(leg.to_task.as_str()) {
+                let _ = writeln!(
+                    out,
+                    r##"<rect x="{:.2}" y="{:.1}" width="{:.2}" height="14" fill="{}" stroke="#000" stroke-width="0.3"><title>{} {start:.1}-{end:.1} s</title></rect>"##,
+                    t(start),
+                    y + 2.0,
+                    (t(end) - t(start)).max(0.5),
+                    colour(row),
+                    escape(&leg.to_task)
+                );
+            }
+        }
+    }
+    let bottom = top + 24.0 + ROW * problem.robots().len() as f64;
+    let _ = writeln!(
+        out,
+        r##"<line x1="{:.2}" y1="{:.1}" x2="{:.2}" y2="{bottom:.1}" stroke="#c00" stroke-width="1"/>"##,
+        t(makespan),
+        top + 18.0,
+        t(makespan)
+    );
+}
