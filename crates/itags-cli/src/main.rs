@@ -126,6 +126,10 @@ enum Command {
         /// Tasks per problem, `N` or `LO..HI` (default 12..45).
         #[arg(long)]
         tasks: Option<String>,
+        /// The map: blocks (random buildings, as the paper's) or city (a
+        /// street grid).
+        #[arg(long, default_value = "blocks")]
+        map: String,
         /// Folder for the files (created if missing); standard output for a
         /// single problem without it.
         #[arg(long)]
@@ -234,6 +238,7 @@ fn main() -> ExitCode {
             seed,
             robots,
             tasks,
+            map,
             out,
         } => generate(
             &domain,
@@ -241,6 +246,7 @@ fn main() -> ExitCode {
             seed,
             robots.as_deref(),
             tasks.as_deref(),
+            &map,
             out.as_deref(),
         ),
         Command::Solve {
@@ -290,6 +296,7 @@ fn generate(
     seed: u64,
     robots: Option<&str>,
     tasks: Option<&str>,
+    map: &str,
     out: Option<&std::path::Path>,
 ) -> ExitCode {
     use itags::domain::icra2021::Icra2021;
@@ -297,6 +304,10 @@ fn generate(
         return fail(format!("unknown domain \"{domain}\"; known: icra2021"));
     }
     let mut params = Icra2021::default();
+    match map.parse() {
+        Ok(m) => params.map = m,
+        Err(e) => return fail(e),
+    }
     if let Some(r) = robots {
         match range(r, "robots") {
             Ok(r) => params.robots = r,

@@ -64,9 +64,15 @@ fn icra2021_problems_solve_and_verify() {
     let small = Icra2021 {
         robots: 6..=8,
         tasks: 12..=16,
+        ..Icra2021::default()
+    };
+    let city = Icra2021 {
+        map: itags::domain::icra2021::MapKind::City,
+        ..small.clone()
     };
     for seed in 0..4 {
-        let (p, _) = Problem::from_file(&small.generate(seed), None).unwrap();
+        let params = if seed % 2 == 0 { &small } else { &city };
+        let (p, _) = Problem::from_file(&params.generate(seed), None).unwrap();
         let outcome = Solver::new(&p, SolveOptions::default()).solve();
         assert_eq!(
             outcome.status,

@@ -28,7 +28,7 @@ use std::ops::RangeInclusive;
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64Mcg;
 
-use super::maps::{blocks, free_points, BlocksMap};
+use super::maps::{blocks, city, free_points, BlocksMap, CityMap};
 use crate::problem::file::{
     Entries, MapSpec, PointSpec, ProblemFile, RobotSpec, SpeciesSpec, TaskSpec, PROBLEM_FORMAT,
 };
@@ -38,6 +38,34 @@ use crate::problem::file::{
 pub struct Icra2021 {
     pub robots: RangeInclusive<usize>,
     pub tasks: RangeInclusive<usize>,
+    pub map: MapKind,
+}
+
+/// The generated map a problem is set on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MapKind {
+    /// Random polygon buildings in an open square, as the paper's maps.
+    Blocks,
+    /// A street grid of building blocks.
+    City,
+}
+
+impl MapKind {
+    pub const NAMES: &'static [&'static str] = &["blocks", "city"];
+}
+
+impl std::str::FromStr for MapKind {
+    type Err = String;
+    fn from_str(s: &str) -> Result<MapKind, String> {
+        match s {
+            "blocks" => Ok(MapKind::Blocks),
+            "city" => Ok(MapKind::City),
+            _ => Err(format!(
+                "unknown map \"{s}\"; known: {}",
+                MapKind::NAMES.join(", ")
+            )),
+        }
+    }
 }
 
 impl Default for Icra2021 {
@@ -46,6 +74,7 @@ impl Default for Icra2021 {
         Icra2021 {
             robots: 6..=12,
             tasks: 12..=45,
+            map: MapKind::Blocks,
         }
     }
 }
@@ -56,13 +85,17 @@ impl Icra2021 {
         Icra2021 {
             robots: 20..=20,
             tasks: 40..=40,
+            map: MapKind::Blocks,
         }
     }
 
     /// The problem for `seed`; the same seed always gives the same problem.
     pub fn generate(&self, seed: u64) -> ProblemFile {
         let mut rng = Pcg64Mcg::seed_from_u64(seed);
-        let map = blocks(&BlocksMap::default(), seed);
+        let map = match self.map {
+            MapKind::Blocks => blocks(&BlocksMap::default(), seed),
+            MapKind::City => city(&CityMap::default(), seed),
+        };
         let n_robots = rng.gen_range(self.robots.clone());
         let target = rng.gen_range(self.tasks.clone());
         // Scenario units of 1 or 3 tasks until the target is reached.
