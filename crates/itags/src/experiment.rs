@@ -194,7 +194,9 @@ fn median(mut v: Vec<f64>) -> f64 {
 /// solved, then per metric the median and mean over solved runs and, as in
 /// the paper's Fig. 4 and 5, the median over problems of
 /// value / baseline value - 1 (0 is the baseline; above is larger), on the
-/// problems both solved. Configurations appear in first-seen order.
+/// problems both solved; with Kruskal-Wallis over all configurations and
+/// Dunn's test against the baseline (Holm-adjusted; `*` below 0.05), as the
+/// paper reports. Configurations appear in first-seen order.
 ///
 /// ```
 /// use itags::experiment::{report, Record};
@@ -229,11 +231,40 @@ pub fn report(records: &[Record], baseline: &str) -> String {
             100.0 * solved(records, c).count() as f64 / runs as f64
         ));
     }
+    let base = configs.iter().position(|c| *c == baseline);
     for (name, value) in METRICS {
+        // Significance: Kruskal-Wallis over all configurations, then Dunn
+        // against the baseline, Holm-adjusted over those comparisons.
+        let groups: Vec<Vec<f64>> = configs
+            .iter()
+            .map(|c| {
+                solved(records, c)
+                    .map(value)
+                    .filter(|v| v.is_finite())
+                    .collect()
+            })
+            .collect();
+        let (h, p_all) = crate::stats::kruskal_wallis(&groups);
+        let mut p_vs = vec![f64::NAN; configs.len()];
+        if let Some(b) = base {
+            let pairs: Vec<(usize, f64)> = crate::stats::dunn(&groups)
+                .into_iter()
+                .filter_map(|((i, j), p)| match (i == b, j == b) {
+                    (true, _) => Some((j, p)),
+                    (_, true) => Some((i, p)),
+                    _ => None,
+                })
+                .filter(|&(c, _)| !groups[c].is_empty())
+                .collect();
+            let adjusted = crate::stats::holm(&pairs.iter().map(|x| x.1).collect::<Vec<_>>());
+            for ((c, _), p) in pairs.iter().zip(adjusted) {
+                p_vs[*c] = p;
+            }
+        }
         out.push_str(&format!(
-            "\n### {name}\n\n| configuration | median | mean | vs {baseline} (median of ratio - 1) |\n|---|---|---|---|\n"
+            "\n### {name}\n\nKruskal-Wallis H = {h:.3}, p = {p_all:.4}\n\n| configuration | median | mean | vs {baseline} (median of ratio - 1) | p vs {baseline} (Dunn, Holm) |\n|---|---|---|---|---|\n"
         ));
-        for c in &configs {
+        for (ci, c) in configs.iter().enumerate() {
             let values: Vec<f64> = solved(records, c).map(value).collect();
             let mean = if values.is_empty() {
                 f64::NAN
@@ -252,8 +283,12 @@ pub fn report(records: &[Record], baseline: &str) -> String {
             } else {
                 format!("{:+.3}", median(ratios))
             };
+            let p = match p_vs[ci] {
+                p if p.is_nan() => "-".to_string(),
+                p => format!("{p:.4}{}", if p < 0.05 { " *" } else { "" }),
+            };
             out.push_str(&format!(
-                "| {c} | {} | {} | {vs} |\n",
+                "| {c} | {} | {} | {vs} | {p} |\n",
                 fmt(median(values)),
                 fmt(mean)
             ));

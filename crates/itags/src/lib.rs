@@ -19,3 +19,4 @@ pub mod problem;
 pub mod render;
 pub mod schedule;
 pub mod solution;
+pub mod stats;

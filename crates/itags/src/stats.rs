@@ -1,0 +1,243 @@
+//! The significance tests of the paper's experiments: Kruskal-Wallis over
+//! all configurations, then Dunn's post-hoc test for pairs, with Holm's
+//! adjustment of the p-values.
+//!
+//! ```
+//! use itags::stats::kruskal_wallis;
+//! // Two groups with no overlap: H = 27/7; with two groups the p-value is
+//! // that of a chi-square with one degree of freedom.
+//! let (h, p) = kruskal_wallis(&[vec![1.0, 2.0, 3.0], vec![4.0, 5.0, 6.0]]);
+//! assert!((h - 27.0 / 7.0).abs() < 1e-12);
+//! assert!((p - 0.0495).abs() < 1e-4);
+//! ```
+
+/// Ranks of all values pooled (1-based, ties get their average rank), per
+/// group, and the tie correction sum of t^3 - t.
+fn ranks(groups: &[Vec<f64>]) -> (Vec<Vec<f64>>, f64) {
+    let mut all: Vec<(f64, usize, usize)> = groups
+        .iter()
+        .enumerate()
+        .flat_map(|(g, v)| v.iter().enumerate().map(move |(i, &x)| (x, g, i)))
+        .collect();
+    all.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut out: Vec<Vec<f64>> = groups.iter().map(|g| vec![0.0; g.len()]).collect();
+    let mut ties = 0.0;
+    let mut i = 0;
+    while i < all.len() {
+        let mut j = i;
+        while j + 1 < all.len() && all[j + 1].0 == all[i].0 {
+            j += 1;
+        }
+        let rank = (i + j) as f64 / 2.0 + 1.0;
+        for &(_, g, k) in &all[i..=j] {
+            out[g][k] = rank;
+        }
+        let t = (j - i + 1) as f64;
+        ties += t * t * t - t;
+        i = j + 1;
+    }
+    (out, ties)
+}
+
+/// The Kruskal-Wallis statistic H (corrected for ties) and its p-value
+/// (chi-square with groups - 1 degrees of freedom). Empty groups are
+/// ignored; fewer than two groups give (0, 1).
+pub fn kruskal_wallis(groups: &[Vec<f64>]) -> (f64, f64) {
+    let groups: Vec<Vec<f64>> = groups.iter().filter(|g| !g.is_empty()).cloned().collect();
+    let n: usize = groups.iter().map(Vec::len).sum();
+    if groups.len() < 2 || n < 2 {
+        return (0.0, 1.0);
+    }
+    let (r, ties) = ranks(&groups);
+    let nf = n as f64;
+    let sum: f64 = r
+        .iter()
+        .map(|g| g.iter().sum::<f64>().powi(2) / g.len() as f64)
+        .sum();
+    let mut h = 12.0 / (nf * (nf + 1.0)) * sum - 3.0 * (nf + 1.0);
+    let correction = 1.0 - ties / (nf * nf * nf - nf);
+    if correction > 0.0 {
+        h /= correction;
+    }
+    let h = h.max(0.0);
+    (h, chi_square_upper(h, (groups.len() - 1) as f64))
+}
+
+/// Dunn's test: the two-sided p-value of each pair of groups (i < j), in
+/// the order (0,1), (0,2), ..., unadjusted. Pairs with an empty group get 1.
+pub fn dunn(groups: &[Vec<f64>]) -> Vec<((usize, usize), f64)> {
+    let (r, ties) = ranks(groups);
+    let n: usize = groups.iter().map(Vec::len).sum();
+    let nf = n as f64;
+    let mean = |g: usize| r[g].iter().sum::<f64>() / r[g].len() as f64;
+    let spread = nf * (nf + 1.0) / 12.0 - ties / (12.0 * (nf - 1.0).max(1.0));
+    let mut out = Vec::new();
+    for i in 0..groups.len() {
+        for j in i + 1..groups.len() {
+            let p = if groups[i].is_empty() || groups[j].is_empty() || spread <= 0.0 {
+                1.0
+            } else {
+                let se =
+                    (spread * (1.0 / groups[i].len() as f64 + 1.0 / groups[j].len() as f64)).sqrt();
+                let z = (mean(i) - mean(j)) / se;
+                erfc(z.abs() / std::f64::consts::SQRT_2)
+            };
+            out.push(((i, j), p));
+        }
+    }
+    out
+}
+
+/// Holm's step-down adjustment of p-values (same order as given).
+pub fn holm(p: &[f64]) -> Vec<f64> {
+    let m = p.len();
+    let mut order: Vec<usize> = (0..m).collect();
+    order.sort_by(|&a, &b| p[a].total_cmp(&p[b]));
+    let mut out = vec![0.0; m];
+    let mut running = 0.0f64;
+    for (k, &i) in order.iter().enumerate() {
+        running = running.max(((m - k) as f64 * p[i]).min(1.0));
+        out[i] = running;
+    }
+    out
+}
+
+/// P(X > x) for X chi-square with `df` degrees of freedom.
+pub fn chi_square_upper(x: f64, df: f64) -> f64 {
+    if x <= 0.0 {
+        return 1.0;
+    }
+    gamma_q(df / 2.0, x / 2.0)
+}
+
+/// The regularised upper incomplete gamma function Q(a, x): a series below
+/// a + 1, a continued fraction (modified Lentz) above.
+fn gamma_q(a: f64, x: f64) -> f64 {
+    let ln_front = a * x.ln() - x - ln_gamma(a);
+    if x < a + 1.0 {
+        let (mut term, mut sum, mut ap) = (1.0 / a, 1.0 / a, a);
+        for _ in 0..1000 {
+            ap += 1.0;
+            term *= x / ap;
+            sum += term;
+            if term.abs() < sum.abs() * 1e-15 {
+                break;
+            }
+        }
+        (1.0 - sum * ln_front.exp()).clamp(0.0, 1.0)
+    } else {
+        let tiny = 1e-300;
+        let mut b = x + 1.0 - a;
+        let mut c = 1.0 / tiny;
+        let mut d = 1.0 / b;
+        let mut h = d;
+        for i in 1..1000 {
+            let an = -(i as f64) * (i as f64 - a);
+            b += 2.0;
+            d = an * d + b;
+            if d.abs() < tiny {
+                d = tiny;
+            }
+            c = b + an / c;
+            if c.abs() < tiny {
+                c = tiny;
+            }
+            d = 1.0 / d;
+            let delta = d * c;
+            h *= delta;
+            if (delta - 1.0).abs() < 1e-15 {
+                break;
+            }
+        }
+        (ln_front.exp() * h).clamp(0.0, 1.0)
+    }
+}
+
+/// ln Gamma(x) for x > 0 (Lanczos, g = 7, nine coefficients).
+fn ln_gamma(x: f64) -> f64 {
+    const G: [f64; 9] = [
+        0.999_999_999_999_809_9,
+        676.520_368_121_885_1,
+        -1_259.139_216_722_402_8,
+        771.323_428_777_653_1,
+        -176.615_029_162_140_6,
+        12.507_343_278_686_905,
+        -0.138_571_095_265_720_12,
+        9.984_369_578_019_572e-6,
+        1.505_632_735_149_311_6e-7,
+    ];
+    if x < 0.5 {
+        // Reflection.
+        return (std::f64::consts::PI / (std::f64::consts::PI * x).sin()).ln() - ln_gamma(1.0 - x);
+    }
+    let x = x - 1.0;
+    let mut a = G[0];
+    let t = x + 7.5;
+    for (i, &g) in G.iter().enumerate().skip(1) {
+        a += g / (x + i as f64);
+    }
+    0.5 * (2.0 * std::f64::consts::PI).ln() + (x + 0.5) * t.ln() - t + a.ln()
+}
+
+/// The complementary error function, through Q(1/2, x^2).
+fn erfc(x: f64) -> f64 {
+    if x < 0.0 {
+        2.0 - erfc(-x)
+    } else {
+        gamma_q(0.5, x * x)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn chi_square_against_closed_forms() {
+        // df = 2: P(X > x) = exp(-x / 2) exactly.
+        for x in [0.1, 1.0, 3.0, 7.5, 20.0] {
+            assert!(
+                (chi_square_upper(x, 2.0) - (-x / 2.0f64).exp()).abs() < 1e-12,
+                "x = {x}"
+            );
+        }
+        // df = 1 at x = 3.841458820694124 (the 5% critical value).
+        assert!((chi_square_upper(3.841_458_820_694_124, 1.0) - 0.05).abs() < 1e-10);
+        // ln Gamma(5) = ln 24, ln Gamma(0.5) = ln sqrt(pi).
+        assert!((ln_gamma(5.0) - 24f64.ln()).abs() < 1e-12);
+        assert!((ln_gamma(0.5) - std::f64::consts::PI.sqrt().ln()).abs() < 1e-12);
+        assert!((erfc(1.0) - 0.157_299_207_050_285_13).abs() < 1e-12);
+    }
+
+    #[test]
+    fn kruskal_wallis_and_dunn_by_hand() {
+        // Ranks 1..6: R1 = 6, R2 = 15, N = 6: H = 12/42 (36/3 + 225/3) - 21 = 27/7.
+        let g = [vec![1.0, 2.0, 3.0], vec![4.0, 5.0, 6.0]];
+        let (h, p) = kruskal_wallis(&g);
+        assert!((h - 27.0 / 7.0).abs() < 1e-12);
+        // With two groups Dunn's z^2 equals H (no ties): the same p-value.
+        let d = dunn(&g);
+        assert!((d[0].1 - p).abs() < 1e-12, "{d:?} vs {p}");
+        // Ties: [1, 1, 2] and [2, 3, 3] have ranks [1.5, 1.5, 3.5] and
+        // [3.5, 5.5, 5.5]: sum of t^3 - t = 18, R1 = 6.5, R2 = 14.5,
+        // H = (12/42 (6.5^2/3 + 14.5^2/3) - 21) / (1 - 18/210).
+        let (h, _) = kruskal_wallis(&[vec![1.0, 1.0, 2.0], vec![2.0, 3.0, 3.0]]);
+        let expected = (12.0 / 42.0 * (6.5f64.powi(2) / 3.0 + 14.5f64.powi(2) / 3.0) - 21.0)
+            / (1.0 - 18.0 / 210.0);
+        assert!((h - expected).abs() < 1e-12);
+        // Identical groups: no evidence.
+        let (h, p) = kruskal_wallis(&[vec![1.0, 2.0], vec![1.0, 2.0]]);
+        assert!(h.abs() < 1e-12 && (p - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn holm_steps_down() {
+        // Sorted 0.01, 0.02, 0.04 times 3, 2, 1: 0.03, 0.04, 0.04 (monotone).
+        let adjusted = holm(&[0.04, 0.01, 0.02]);
+        let expected = [0.04, 0.03, 0.04];
+        for (a, e) in adjusted.iter().zip(expected) {
+            assert!((a - e).abs() < 1e-12, "{adjusted:?}");
+        }
+        assert_eq!(holm(&[0.9, 0.8]), vec![1.0, 1.0]);
+    }
+}
