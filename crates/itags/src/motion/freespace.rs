@@ -118,14 +118,10 @@ impl Corner {
 }
 
 impl Corner {
-    /// Whether the path `before` -> corner -> `after` turns around the
-    /// blocked space at the corner (or goes straight on): the only way a
-    /// shortest path bends there. Assumes both legs are tangent.
-    pub fn wraps(&self, before: Point, after: Point) -> bool {
-        self.wraps_from(before)(after)
-    }
-
-    /// [`Corner::wraps`] for many `after` points with one `before`.
+    /// For a path arriving from `before`: whether going on to an `after`
+    /// point turns around the blocked space at the corner (or goes straight
+    /// on), the only way a shortest path bends there. Assumes both legs are
+    /// tangent.
     pub fn wraps_from(&self, before: Point) -> impl Fn(Point) -> bool {
         let blocked = self.sector_start
             + self.sector_width
