@@ -2,7 +2,7 @@
 
 use std::process::ExitCode;
 
-use itags::motion::PlannerKind;
+use itags::problem::PlannerKind;
 use itags::problem::Problem;
 use itags::render::Rasteriser;
 
@@ -52,14 +52,16 @@ pub fn write_output(text: &str, output: Option<&std::path::Path>) -> Result<(), 
 /// visibility and 0.
 pub fn motion_choice(
     problem: &Problem,
-    planner: Option<String>,
+    planner: Option<PlannerKind>,
     seed: Option<u64>,
-) -> Result<(PlannerKind, u64), String> {
-    let defaults = problem.solver_defaults();
-    let name = planner
-        .or(defaults.planner.clone())
-        .unwrap_or_else(|| "visibility".to_string());
-    Ok((name.parse()?, seed.or(defaults.seed).unwrap_or(0)))
+) -> (PlannerKind, u64) {
+    let defaults = problem.solver_options();
+    (
+        planner
+            .or(defaults.planner)
+            .unwrap_or(PlannerKind::Visibility),
+        seed.or(defaults.seed).unwrap_or(0),
+    )
 }
 
 /// A positive, finite number of seconds (a clap value parser).

@@ -3,13 +3,13 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use itags::experiment::RunLimits;
+use itags::experiment::{RunLimits, Suite};
 
 use crate::common::*;
 
 #[allow(clippy::too_many_arguments)]
 pub fn experiment(
-    suite: &str,
+    suite: Suite,
     dir: &std::path::Path,
     out: &std::path::Path,
     extra: &[String],
@@ -17,17 +17,10 @@ pub fn experiment(
     jobs: usize,
     seed: u64,
 ) -> ExitCode {
-    use itags::experiment::{run, Config, Record, Suite};
+    use itags::experiment::{run, Config, Record};
     use rayon::prelude::*;
     use std::io::Write;
-    let mut configs = if suite == "custom" {
-        Vec::new()
-    } else {
-        match suite.parse::<Suite>() {
-            Ok(s) => s.configs(),
-            Err(e) => return fail(format!("{e}, or custom")),
-        }
-    };
+    let mut configs = suite.configs();
     for c in extra {
         match Config::parse(c) {
             Ok(c) => configs.push(c),

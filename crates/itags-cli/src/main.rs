@@ -16,7 +16,8 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-use itags::experiment::RunLimits;
+use itags::experiment::{RunLimits, Suite};
+use itags::solve::{Algorithm, PlannerKind};
 
 #[derive(Parser)]
 #[command(
@@ -58,7 +59,7 @@ enum Command {
         /// lazy-prm, visibility or straight (default: the problem's solver
         /// options, else visibility).
         #[arg(long)]
-        planner: Option<String>,
+        planner: Option<PlannerKind>,
         /// Seed of sampling planners (default: the problem's, else 0).
         #[arg(long)]
         seed: Option<u64>,
@@ -75,7 +76,7 @@ enum Command {
         /// lazy-prm, visibility or straight (default: the problem's solver
         /// options, else visibility).
         #[arg(long)]
-        planner: Option<String>,
+        planner: Option<PlannerKind>,
         /// Seed of sampling planners (default: the problem's, else 0).
         #[arg(long)]
         seed: Option<u64>,
@@ -133,7 +134,7 @@ enum Command {
         /// alpha (ITAGS with alpha 0, 0.25, 0.5, 0.75, 1), sequential (ITAGS
         /// alpha 0.5 and ITAGS_S), baselines (ITAGS alpha 0.5, CFLA2 and
         /// CCF), or custom (only the --config ones).
-        suite: String,
+        suite: Suite,
         /// Folder of problem files (*.json).
         #[arg(long)]
         problems: PathBuf,
@@ -151,7 +152,7 @@ enum Command {
         #[arg(long, default_value_t = 2_000_000)]
         open_limit: u64,
         /// Memory limit of each run (what its search holds), e.g. 2GiB.
-        #[arg(long, default_value = "2GiB", value_parser = itags::allocate::bytes::parse_bytes)]
+        #[arg(long, default_value = "2GiB", value_parser = itags::solve::parse_bytes)]
         memory_limit: u64,
         /// Runs at a time (each run also schedules in parallel).
         #[arg(long, default_value_t = 1)]
@@ -209,10 +210,10 @@ pub struct SolveArgs {
     /// itags (interleaved), sequential (ITAGS_S), or a baseline: cfla,
     /// cfla2, ccf.
     #[arg(long)]
-    algorithm: Option<String>,
+    algorithm: Option<Algorithm>,
     /// lazy-prm, visibility or straight.
     #[arg(long)]
-    planner: Option<String>,
+    planner: Option<PlannerKind>,
     /// Wall-time limit in seconds.
     #[arg(long)]
     time_limit: Option<f64>,
@@ -223,7 +224,7 @@ pub struct SolveArgs {
     #[arg(long, default_value = "1", value_parser = common::positive_seconds)]
     step: f64,
     /// Limit on the memory the search holds, e.g. 4GiB or 500MB.
-    #[arg(long, value_parser = itags::allocate::bytes::parse_bytes)]
+    #[arg(long, value_parser = itags::solve::parse_bytes)]
     memory_limit: Option<u64>,
     /// Seed of every random choice.
     #[arg(long)]
@@ -283,7 +284,7 @@ fn main() -> ExitCode {
             jobs,
             seed,
         } => experiment::experiment(
-            &suite,
+            suite,
             &problems,
             &out,
             &config,

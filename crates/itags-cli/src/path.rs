@@ -4,6 +4,7 @@ use std::process::ExitCode;
 
 use itags::geometry::{polyline_length, Point};
 use itags::motion::Motion;
+use itags::problem::PlannerKind;
 use itags::problem::{to_pretty_json, SpeciesId};
 
 use crate::common::*;
@@ -13,7 +14,7 @@ pub fn path(
     species: &str,
     from: &str,
     to: &str,
-    planner: Option<String>,
+    planner: Option<PlannerKind>,
     seed: Option<u64>,
 ) -> ExitCode {
     let Some(problem) = load(file) else {
@@ -42,10 +43,7 @@ pub fn path(
         (Ok(a), Ok(b)) => (a, b),
         (Err(e), _) | (_, Err(e)) => return fail(e),
     };
-    let (kind, seed) = match motion_choice(&problem, planner, seed) {
-        Ok(c) => c,
-        Err(e) => return fail(e),
-    };
+    let (kind, seed) = motion_choice(&problem, planner, seed);
     let motion = Motion::new(&problem, kind, seed);
     let result = motion.plan(SpeciesId::from(sid), a, b);
     let mut out = serde_json::json!({

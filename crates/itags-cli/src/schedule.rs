@@ -4,18 +4,21 @@ use std::process::ExitCode;
 
 use itags::motion::Motion;
 use itags::problem::to_pretty_json;
+use itags::problem::PlannerKind;
 
 use crate::common::*;
 
 pub fn schedule(
     file: &std::path::Path,
     allocation: &std::path::Path,
-    planner: Option<String>,
+    planner: Option<PlannerKind>,
     seed: Option<u64>,
     output: Option<&std::path::Path>,
 ) -> ExitCode {
-    use itags::schedule::solution::{read_allocation, solution_file, unmet_traits, unsolved_file};
+    use itags::problem::{read_allocation, traits::shortfalls};
+    use itags::schedule::solution::{solution_file, unsolved_file};
     use itags::schedule::{Scheduler, TabuParams};
+    use itags::solution::Status;
     let Some(problem) = load(file) else {
         return ExitCode::from(EXIT_INVALID);
     };
@@ -27,24 +30,24 @@ pub fn schedule(
         Ok(a) => a,
         Err(errors) => return fail(errors.join("\n       ")),
     };
-    let (kind, seed) = match motion_choice(&problem, planner, seed) {
-        Ok(c) => c,
-        Err(e) => return fail(e),
-    };
+    let (kind, seed) = motion_choice(&problem, planner, seed);
     let clock = std::time::Instant::now();
     let motion = Motion::new(&problem, kind, seed);
     let scheduler = Scheduler::new(&problem, &motion, TabuParams::default());
-    let unmet = unmet_traits(&problem, &alloc);
+    let unmet = shortfalls(&problem, &alloc);
     let mut solution = if !unmet.is_empty() {
         let list: Vec<String> = unmet
             .iter()
-            .map(|(t, u, need, given)| {
-                format!("task \"{t}\" needs {u} {need}, its coalition has {given}")
+            .map(|s| {
+                format!(
+                    "task \"{}\" needs {} {}, its coalition has {}",
+                    s.task, s.name, s.need, s.given
+                )
             })
             .collect();
         unsolved_file(
             &problem,
-            "infeasible",
+            Status::Infeasible,
             format!(
                 "the allocation leaves requirements unmet: {}",
                 list.join("; ")
@@ -56,7 +59,7 @@ pub fn schedule(
             .and_then(|s| solution_file(&problem, &motion, &alloc, &s))
         {
             Ok(solution) => solution,
-            Err(e) => unsolved_file(&problem, "infeasible", e.to_string()),
+            Err(e) => unsolved_file(&problem, Status::Infeasible, e.to_string()),
         }
     };
     let m = motion.stats();
@@ -66,7 +69,7 @@ pub fn schedule(
         "motion_queries": m.queries, "motion_cache_hits": m.hits, "motion_seconds": m.planning_seconds,
     });
     solution.stats = stats.as_object().cloned().unwrap_or_default();
-    let solved = solution.status == "solved";
+    let solved = solution.status == Status::Solved;
     match &solution.reason {
         Some(reason) => eprintln!("{}: {reason}", solution.status),
         None => eprintln!("solved: makespan {:.3} s", solution.makespan.unwrap_or(0.0)),

@@ -9,7 +9,7 @@ use crate::SolveArgs;
 use crate::common::*;
 
 pub fn solve(args: &SolveArgs) -> ExitCode {
-    use itags::allocate::{SolveOptions, Solver, Status};
+    use itags::solve::{SolveOptions, Solver, Status};
     let Some(problem) = load(&args.problem) else {
         return ExitCode::from(EXIT_INVALID);
     };
@@ -20,18 +20,8 @@ pub fn solve(args: &SolveArgs) -> ExitCode {
         }
         options.alpha = a;
     }
-    if let Some(a) = &args.algorithm {
-        match a.parse() {
-            Ok(a) => options.algorithm = a,
-            Err(e) => return fail(e),
-        }
-    }
-    if let Some(p) = &args.planner {
-        match p.parse() {
-            Ok(p) => options.planner = p,
-            Err(e) => return fail(e),
-        }
-    }
+    options.algorithm = args.algorithm.unwrap_or(options.algorithm);
+    options.planner = args.planner.unwrap_or(options.planner);
     if let Some(t) = args.time_limit {
         if !(t.is_finite() && t > 0.0) {
             return fail(format!(
@@ -85,7 +75,7 @@ pub fn solve(args: &SolveArgs) -> ExitCode {
             outcome.reason.clone().unwrap_or_default()
         ),
     }
-    if let itags::allocate::Algorithm::Baseline(_) = algorithm {
+    if algorithm.is_baseline() {
         eprintln!(
             "{:.3} s ({:.3} s motion), {} of {} tasks allocated, {} completed",
             s.seconds,

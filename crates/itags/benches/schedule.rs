@@ -6,8 +6,9 @@
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use itags::domain::random::{random_allocation, RandomProblem};
 use itags::motion::{Motion, PlannerKind};
+use itags::problem::Allocation;
 use itags::problem::{Problem, RobotId, TaskId};
-use itags::schedule::{Allocation, Scheduler, TabuParams};
+use itags::schedule::{Scheduler, TabuParams};
 
 fn setup() -> (Problem, Allocation) {
     let params = RandomProblem {

@@ -7,10 +7,10 @@
 use std::time::Instant;
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use itags::allocate::{Algorithm, SolveOptions, Solver, Status};
 use itags::baselines::Baseline;
 use itags::domain::random::RandomProblem;
 use itags::problem::Problem;
+use itags::solve::{Algorithm, SolveOptions, Solver, Status};
 
 fn problem(seed: u64) -> Problem {
     let params = RandomProblem {
@@ -95,7 +95,7 @@ fn solve(c: &mut Criterion) {
     });
     for baseline in [Baseline::Cfla2, Baseline::Ccf] {
         g.bench_function(format!("{}/20x40", baseline.name()), |b| {
-            b.iter(|| Solver::new(&p, options(Algorithm::Baseline(baseline))).solve())
+            b.iter(|| Solver::new(&p, options(baseline.into())).solve())
         });
     }
     g.finish();

@@ -1,9 +1,10 @@
 //! A fixed-capacity set of small integers, stored as 64-bit words.
 //!
-//! Used for the precedence closure and, later, per-task robot masks. Hash and
-//! equality look at the words only, so equal sets of equal capacity compare
-//! equal.
+//! Used for the precedence closure and for allocations (one run of words per
+//! task). Hash, equality and order look at the words only, so equal sets of
+//! equal capacity compare equal.
 
+/// A set of `0..capacity`, one bit per member.
 #[derive(Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct BitSet {
     words: Vec<u64>,
@@ -17,6 +18,7 @@ impl BitSet {
         }
     }
 
+    /// Adds `i`; false if it was already there.
     pub fn insert(&mut self, i: usize) -> bool {
         let (w, b) = (i / 64, 1u64 << (i % 64));
         let fresh = self.words[w] & b == 0;
@@ -24,26 +26,31 @@ impl BitSet {
         fresh
     }
 
+    /// Removes `i` (nothing happens if it is absent).
     pub fn remove(&mut self, i: usize) {
         self.words[i / 64] &= !(1u64 << (i % 64));
     }
 
+    /// Whether `i` is a member (false beyond the capacity).
     pub fn contains(&self, i: usize) -> bool {
         self.words
             .get(i / 64)
             .is_some_and(|w| w & (1u64 << (i % 64)) != 0)
     }
 
+    /// Adds every member of `other` (of the same capacity).
     pub fn union_with(&mut self, other: &BitSet) {
         for (a, b) in self.words.iter_mut().zip(&other.words) {
             *a |= b;
         }
     }
 
+    /// The number of members.
     pub fn len(&self) -> usize {
         self.words.iter().map(|w| w.count_ones() as usize).sum()
     }
 
+    /// Whether there is no member.
     pub fn is_empty(&self) -> bool {
         self.words.iter().all(|&w| w == 0)
     }
@@ -57,7 +64,16 @@ impl BitSet {
     /// assert_eq!(s.iter().collect::<Vec<_>>(), vec![3, 129]);
     /// ```
     pub fn iter(&self) -> impl Iterator<Item = usize> + '_ {
-        self.words.iter().enumerate().flat_map(|(wi, &w)| {
+        self.iter_words(0..self.words.len())
+    }
+
+    /// Members stored in the given range of words, in increasing order,
+    /// numbered from the range's first bit (one row of a matrix of bits).
+    pub(crate) fn iter_words(
+        &self,
+        words: std::ops::Range<usize>,
+    ) -> impl Iterator<Item = usize> + '_ {
+        self.words[words].iter().enumerate().flat_map(|(wi, &w)| {
             let mut rest = w;
             std::iter::from_fn(move || {
                 (rest != 0).then(|| {
@@ -67,6 +83,16 @@ impl BitSet {
                 })
             })
         })
+    }
+
+    /// The number of words (capacity / 64, rounded up).
+    pub(crate) fn word_count(&self) -> usize {
+        self.words.len()
+    }
+
+    /// Bytes held on the heap, for memory accounting.
+    pub(crate) fn heap_bytes(&self) -> usize {
+        self.words.capacity() * std::mem::size_of::<u64>()
     }
 }
 

@@ -13,9 +13,11 @@ use std::time::Duration;
 
 use serde::{Deserialize, Serialize};
 
-use crate::allocate::{Algorithm, SolveOptions, Solver};
-use crate::baselines::Baseline;
+use strum::{Display, EnumIter, EnumString, IntoStaticStr};
+
+use crate::names::{unknown, UnknownName};
 use crate::problem::Problem;
+use crate::solve::{Algorithm, SolveOptions, Solver, Status};
 
 /// A named solver configuration.
 #[derive(Clone, Debug, PartialEq)]
@@ -29,8 +31,7 @@ impl Config {
     pub fn new(algorithm: Algorithm, alpha: f64) -> Config {
         let name = match algorithm {
             Algorithm::Itags => format!("itags-a{alpha}"),
-            Algorithm::Sequential => "sequential".to_string(),
-            Algorithm::Baseline(b) => b.name().to_string(),
+            other => other.name().to_string(),
         };
         Config {
             name,
@@ -45,7 +46,7 @@ impl Config {
             Some((a, x)) => (a, Some(x)),
             None => (text, None),
         };
-        let algorithm: Algorithm = algo.parse()?;
+        let algorithm: Algorithm = algo.parse().map_err(|e: UnknownName| e.to_string())?;
         let alpha = match alpha {
             Some(x) => x
                 .parse::<f64>()
@@ -61,19 +62,29 @@ impl Config {
 }
 
 /// The paper's experiments.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Display, EnumIter, EnumString, IntoStaticStr)]
+#[strum(parse_err_ty = UnknownName, parse_err_fn = unknown_suite)]
 pub enum Suite {
     /// First experiment: ITAGS with alpha in {0, 0.25, 0.5, 0.75, 1}.
+    #[strum(serialize = "alpha")]
     Alpha,
     /// Second experiment: ITAGS alpha = 0.5 against ITAGS_S.
+    #[strum(serialize = "sequential")]
     Sequential,
     /// Third experiment: ITAGS alpha = 0.5 against CFLA2 and CCF.
+    #[strum(serialize = "baselines")]
     Baselines,
+    /// No configuration of its own: only those given explicitly.
+    #[strum(serialize = "custom")]
+    Custom,
+}
+
+fn unknown_suite(s: &str) -> UnknownName {
+    unknown::<Suite>("suite", s)
 }
 
 impl Suite {
-    pub const NAMES: &'static [&'static str] = &["alpha", "sequential", "baselines"];
-
+    /// The configurations the suite runs, in report order.
     pub fn configs(self) -> Vec<Config> {
         match self {
             Suite::Alpha => [0.0, 0.25, 0.5, 0.75, 1.0]
@@ -86,24 +97,10 @@ impl Suite {
             ],
             Suite::Baselines => vec![
                 Config::new(Algorithm::Itags, 0.5),
-                Config::new(Algorithm::Baseline(Baseline::Cfla2), 0.5),
-                Config::new(Algorithm::Baseline(Baseline::Ccf), 0.5),
+                Config::new(Algorithm::Cfla2, 0.5),
+                Config::new(Algorithm::Ccf, 0.5),
             ],
-        }
-    }
-}
-
-impl std::str::FromStr for Suite {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Suite, String> {
-        match s {
-            "alpha" => Ok(Suite::Alpha),
-            "sequential" => Ok(Suite::Sequential),
-            "baselines" => Ok(Suite::Baselines),
-            _ => Err(format!(
-                "unknown suite \"{s}\"; known: {}",
-                Suite::NAMES.join(", ")
-            )),
+            Suite::Custom => Vec::new(),
         }
     }
 }
@@ -113,9 +110,9 @@ impl std::str::FromStr for Suite {
 pub struct Record {
     pub problem: String,
     pub config: String,
-    pub algorithm: String,
+    pub algorithm: Algorithm,
     pub alpha: f64,
-    pub status: String,
+    pub status: Status,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub makespan: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -164,9 +161,9 @@ pub fn run(name: &str, problem: &Problem, config: &Config, limits: RunLimits, se
     Record {
         problem: name.to_string(),
         config: config.name.clone(),
-        algorithm: config.algorithm.name().to_string(),
+        algorithm: config.algorithm,
         alpha: config.alpha,
-        status: outcome.status.name().to_string(),
+        status: outcome.status,
         makespan: outcome.solution.makespan,
         reason: outcome.reason.clone(),
         robots: problem.robots().len(),
@@ -228,7 +225,7 @@ fn runs_of<'r>(records: &'r [Record], config: &'r str) -> impl Iterator<Item = &
 }
 
 fn solved_of<'r>(records: &'r [Record], config: &'r str) -> impl Iterator<Item = &'r Record> + 'r {
-    runs_of(records, config).filter(|r| r.status == "solved")
+    runs_of(records, config).filter(|r| r.status == Status::Solved)
 }
 
 /// Per solved run of `config`, value / baseline value - 1 on the same
@@ -277,9 +274,10 @@ fn solved_percent(records: &[Record], config: &str) -> f64 {
 ///
 /// ```
 /// use itags::experiment::{report, Record};
+/// use itags::solve::{Algorithm, Status};
 /// let rec = |config: &str, problem: &str, makespan: f64| Record {
-///     problem: problem.into(), config: config.into(), algorithm: "itags".into(), alpha: 0.5,
-///     status: "solved".into(), makespan: Some(makespan), reason: None, robots: 2, tasks: 3,
+///     problem: problem.into(), config: config.into(), algorithm: Algorithm::Itags, alpha: 0.5,
+///     status: Status::Solved, makespan: Some(makespan), reason: None, robots: 2, tasks: 3,
 ///     seconds: 1.0, allocation_seconds: 0.5, scheduling_seconds: 0.5, motion_seconds: 0.1,
 ///     nodes_expanded: 10, nodes_generated: 20, nodes_evaluated: 20, nodes_pruned: 0,
 ///     tasks_allocated: 3, tasks_completed: 3,
@@ -379,9 +377,10 @@ pub struct Figure {
 ///
 /// ```
 /// use itags::experiment::{figures, Record};
+/// use itags::solve::{Algorithm, Status};
 /// let rec = |config: &str, makespan: f64| Record {
-///     problem: "p1".into(), config: config.into(), algorithm: "itags".into(), alpha: 0.5,
-///     status: "solved".into(), makespan: Some(makespan), reason: None, robots: 2, tasks: 3,
+///     problem: "p1".into(), config: config.into(), algorithm: Algorithm::Itags, alpha: 0.5,
+///     status: Status::Solved, makespan: Some(makespan), reason: None, robots: 2, tasks: 3,
 ///     seconds: 1.0, allocation_seconds: 0.5, scheduling_seconds: 0.5, motion_seconds: 0.1,
 ///     nodes_expanded: 10, nodes_generated: 20, nodes_evaluated: 20, nodes_pruned: 0,
 ///     tasks_allocated: 3, tasks_completed: 3,
@@ -455,9 +454,9 @@ mod tests {
         Record {
             problem: problem.into(),
             config: config.into(),
-            algorithm: config.into(),
+            algorithm: Algorithm::Itags,
             alpha: 0.5,
-            status: status.into(),
+            status: status.parse().unwrap(),
             makespan: (status == "solved").then_some(100.0),
             reason: None,
             robots: 2,

@@ -12,12 +12,15 @@
 pub mod allocate;
 pub mod baselines;
 pub mod bitset;
+mod bytes;
 pub mod domain;
 pub mod experiment;
 pub mod geometry;
 pub mod motion;
+mod names;
 pub mod problem;
 pub mod render;
 pub mod schedule;
 pub mod solution;
+pub mod solve;
 pub mod stats;

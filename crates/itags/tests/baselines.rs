@@ -7,12 +7,13 @@
 use std::collections::BTreeMap;
 use std::time::Duration;
 
-use itags::baselines::{run, Baseline, BaselineOptions, BaselineRun, BaselineStatus, Trace};
+use itags::baselines::{run, Baseline, BaselineOptions, BaselineRun, Trace};
 use itags::domain::icra2021::Icra2021;
 use itags::domain::random::RandomProblem;
 use itags::motion::{Motion, PlannerKind};
 use itags::problem::{Problem, RobotId, TaskId};
 use itags::solution::verify;
+use itags::solution::Status;
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64Mcg;
 use serde_json::json;
@@ -63,7 +64,7 @@ fn replay(problem: &Problem, r: &BaselineRun, options: &BaselineOptions) {
     assert_eq!(r.stats.tasks, problem.tasks().len() as u64);
     assert!(r.stats.tasks_allocated >= completed);
     assert_eq!(
-        r.status == BaselineStatus::Complete,
+        r.status == Status::Solved,
         completed == r.stats.tasks,
         "{:?}",
         r.reason
@@ -170,8 +171,8 @@ fn replay(problem: &Problem, r: &BaselineRun, options: &BaselineOptions) {
     assert_eq!(stats["tasks_completed"], json!(completed));
     assert_eq!(stats["algorithm"], json!(options.baseline.name()));
     match r.status {
-        BaselineStatus::Complete => {
-            assert_eq!(r.solution.status, "solved");
+        Status::Solved => {
+            assert_eq!(r.solution.status, Status::Solved);
             assert!(r.reason.is_none());
             let v = verify(problem, &r.solution);
             assert!(v.is_empty(), "{}: {v:#?}", problem.name());
@@ -179,7 +180,7 @@ fn replay(problem: &Problem, r: &BaselineRun, options: &BaselineOptions) {
             assert_eq!(r.solution.makespan, Some(schedule.makespan));
         }
         status => {
-            assert_eq!(r.solution.status, status.name());
+            assert_eq!(r.solution.status, status);
             assert!(r.solution.tasks.is_none() && r.solution.robots.is_none());
             assert!(r.reason.as_ref().is_some_and(|w| !w.is_empty()));
             assert!(r.schedule.is_none());
@@ -248,7 +249,7 @@ fn cfla_look_ahead_picks_the_task_that_unlocks_another() {
     let p = three_tasks();
     for baseline in [Baseline::Cfla, Baseline::Cfla2] {
         let r = solve(&p, baseline);
-        assert_eq!(r.status, BaselineStatus::Complete, "{:?}", r.reason);
+        assert_eq!(r.status, Status::Solved, "{:?}", r.reason);
         assert_eq!(task(&p, &r, "light"), (0.0, 8.0, names(&["fast-1"])));
         assert_eq!(task(&p, &r, "heavy"), (5.0, 15.0, names(&["big-1"])));
         assert_eq!(task(&p, &r, "after"), (8.0, 10.0, names(&["fast-1"])));
@@ -279,7 +280,7 @@ fn ccf_sends_each_free_robot_to_the_nearest_task() {
     // Step 14: heavy ends; all done.
     let p = three_tasks();
     let r = solve(&p, Baseline::Ccf);
-    assert_eq!(r.status, BaselineStatus::Complete, "{:?}", r.reason);
+    assert_eq!(r.status, Status::Solved, "{:?}", r.reason);
     assert_eq!(task(&p, &r, "light"), (1.0, 9.0, names(&["fast-1"])));
     assert_eq!(task(&p, &r, "heavy"), (4.0, 14.0, names(&["big-1"])));
     assert_eq!(task(&p, &r, "after"), (9.0, 11.0, names(&["fast-1"])));
@@ -335,7 +336,7 @@ fn ccf_holds_a_robot_at_a_task_that_started_without_it() {
     // Step 12: r-1 starts next alone: [12, 13]. Step 13: all done.
     let p = long_then_next();
     let r = solve(&p, Baseline::Ccf);
-    assert_eq!(r.status, BaselineStatus::Complete, "{:?}", r.reason);
+    assert_eq!(r.status, Status::Solved, "{:?}", r.reason);
     assert_eq!(task(&p, &r, "long"), (0.0, 10.0, names(&["r-1"])));
     assert_eq!(task(&p, &r, "next"), (12.0, 13.0, names(&["r-1"])));
     let held: Vec<_> = r.trace.trips[1]
@@ -382,7 +383,7 @@ fn cfla_ecf_takes_the_smallest_coalition() {
     // pair of smalls (done by 3) is never looked at.
     let p = one_lift();
     let r = solve(&p, Baseline::Cfla);
-    assert_eq!(r.status, BaselineStatus::Complete);
+    assert_eq!(r.status, Status::Solved);
     assert_eq!(task(&p, &r, "lift"), (18.0, 19.0, names(&["big-1"])));
     assert_eq!(r.stats.steps, 19);
 }
@@ -395,7 +396,7 @@ fn ccf_takes_one_robot_per_task_per_step() {
     // lift starts, 1 s: [4, 5]. big-1 is still on its way.
     let p = one_lift();
     let r = solve(&p, Baseline::Ccf);
-    assert_eq!(r.status, BaselineStatus::Complete);
+    assert_eq!(r.status, Status::Solved);
     assert_eq!(
         task(&p, &r, "lift"),
         (4.0, 5.0, names(&["small-1", "small-2"]))
@@ -440,7 +441,7 @@ fn ccf_robots_get_stuck_on_tasks_they_cannot_do_alone() {
     // moving, nothing is running: stuck.
     let p = two_heavy();
     let r = solve(&p, Baseline::Ccf);
-    assert_eq!(r.status, BaselineStatus::Incomplete);
+    assert_eq!(r.status, Status::Incomplete);
     assert_eq!(r.stats.steps, 2);
     assert_eq!((r.stats.tasks_allocated, r.stats.tasks_completed), (2, 0));
     let reason = r.reason.unwrap();
@@ -461,7 +462,7 @@ fn cfla_sends_both_robots_to_one_task_then_the_other() {
     // 12: both at x = 1, 8 to east: [20, 23].
     let p = two_heavy();
     let r = solve(&p, Baseline::Cfla);
-    assert_eq!(r.status, BaselineStatus::Complete);
+    assert_eq!(r.status, Status::Solved);
     assert_eq!(task(&p, &r, "west"), (9.0, 12.0, names(&["h-1", "h-2"])));
     assert_eq!(task(&p, &r, "east"), (20.0, 23.0, names(&["h-1", "h-2"])));
     assert_eq!(r.stats.steps, 23);
@@ -499,7 +500,7 @@ fn ccf_keeps_mutex_pairs_apart_and_runs_milestones() {
     // c (5 steps): arrives 12, [12, 13]. r-1's trip to b was wasted.
     let p = mutex_and_milestone();
     let r = solve(&p, Baseline::Ccf);
-    assert_eq!(r.status, BaselineStatus::Complete, "{:?}", r.reason);
+    assert_eq!(r.status, Status::Solved, "{:?}", r.reason);
     assert_eq!(task(&p, &r, "a"), (0.0, 4.0, names(&["r-1"])));
     assert_eq!(task(&p, &r, "b"), (4.0, 6.0, names(&["r-2"])));
     assert_eq!(task(&p, &r, "m"), (4.0, 7.0, vec![]));
@@ -516,7 +517,7 @@ fn cfla_keeps_mutex_pairs_apart_and_runs_milestones() {
     // r-2 (x = 10) both arrive 12: tie, r-1: [12, 13].
     let p = mutex_and_milestone();
     let r = solve(&p, Baseline::Cfla);
-    assert_eq!(r.status, BaselineStatus::Complete, "{:?}", r.reason);
+    assert_eq!(r.status, Status::Solved, "{:?}", r.reason);
     assert_eq!(task(&p, &r, "a"), (0.0, 4.0, names(&["r-1"])));
     assert_eq!(task(&p, &r, "b"), (4.0, 6.0, names(&["r-2"])));
     assert_eq!(task(&p, &r, "m"), (4.0, 7.0, vec![]));
@@ -555,14 +556,14 @@ fn unreachable_tasks_are_reported_not_reached() {
     }));
     for baseline in Baseline::ALL {
         let r = solve(&p, baseline);
-        assert_eq!(r.status, BaselineStatus::Incomplete, "{baseline}");
+        assert_eq!(r.status, Status::Incomplete, "{baseline:?}");
         assert_eq!(r.stats.tasks_completed, 1);
         let reason = r.reason.unwrap();
         let expected = match baseline {
             Baseline::Ccf => "task \"far\": robots [\"r\"] are free but cannot reach it",
             _ => "task \"far\": no robot can reach it from where the robots are",
         };
-        assert!(reason.contains(expected), "{baseline}: {reason}");
+        assert!(reason.contains(expected), "{baseline:?}: {reason}");
         assert!(!reason.contains("\"near\""), "{reason}");
     }
 }
@@ -575,8 +576,8 @@ fn limits_and_bad_options_end_runs_cleanly() {
         ..BaselineOptions::new(Baseline::Ccf)
     };
     let r = run(&p, &options);
-    assert_eq!(r.status, BaselineStatus::Limit);
-    assert_eq!(r.solution.status, "limit");
+    assert_eq!(r.status, Status::Limit);
+    assert_eq!(r.solution.status, Status::Limit);
     replay(&p, &r, &options);
     // A tiny step: the same schedule, in a trillion steps.
     let options = BaselineOptions {
@@ -593,21 +594,23 @@ fn limits_and_bad_options_end_runs_cleanly() {
             ..BaselineOptions::default()
         };
         let r = run(&p, &options);
-        assert_eq!(r.status, BaselineStatus::Incomplete);
+        assert_eq!(r.status, Status::Incomplete);
         assert!(r.reason.unwrap().contains("step must be a positive"));
     }
 }
 
 #[test]
 fn names_parse_and_print() {
+    use itags::problem::Algorithm;
     for b in Baseline::ALL {
-        assert_eq!(b.name().parse::<Baseline>(), Ok(b));
+        let a: Algorithm = b.name().parse().unwrap();
+        assert_eq!(Baseline::try_from(a), Ok(b));
+        assert!(a.is_baseline());
     }
-    assert_eq!("cts".parse::<Baseline>(), Ok(Baseline::Ccf));
-    assert!("cfla3"
-        .parse::<Baseline>()
-        .unwrap_err()
-        .contains("cfla, cfla2, ccf"));
+    assert_eq!(Baseline::try_from(Algorithm::Itags), Err(Algorithm::Itags));
+    assert_eq!("cts".parse::<Algorithm>(), Ok(Algorithm::Ccf));
+    let e = "cfla3".parse::<Algorithm>().unwrap_err().to_string();
+    assert!(e.contains("itags, sequential, cfla, cfla2, ccf"), "{e}");
 }
 
 /// The solution JSON without the wall-clock times.
@@ -651,7 +654,7 @@ fn every_run_replays_and_every_complete_run_verifies_on_random_problems() {
             let r = run(&problem, &options);
             replay(&problem, &r, &options);
             *complete.entry(baseline.name()).or_default() +=
-                usize::from(r.status == BaselineStatus::Complete);
+                usize::from(r.status == Status::Solved);
         }
     }
     // CFLA only allocates coalitions that meet the traits, so on these

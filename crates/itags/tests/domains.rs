@@ -5,7 +5,6 @@ mod common;
 
 use std::path::Path;
 
-use itags::allocate::{SolveOptions, Solver, Status};
 use itags::domain::emergency::Emergency;
 use itags::domain::icra2021::Icra2021;
 use itags::domain::{rebase_map_file, MapKind, RobocupMapFile};
@@ -13,6 +12,7 @@ use itags::geometry::Point;
 use itags::motion::{Motion, PlannerKind};
 use itags::problem::{robocup, to_pretty_json, Map, PointId, Problem, SpeciesId};
 use itags::solution::verify;
+use itags::solve::{SolveOptions, Solver, Status};
 
 #[test]
 fn icra2021_problems_have_the_papers_shape() {

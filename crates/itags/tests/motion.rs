@@ -355,16 +355,25 @@ fn lazy_prm(space: FreeSpace, seed: u64) -> itags::motion::lazy_prm::LazyPrm {
 }
 
 #[test]
-fn planner_names_match_what_validation_accepts() {
-    let mut a = PlannerKind::NAMES.to_vec();
-    let mut b = itags::problem::PLANNERS.to_vec();
-    a.sort();
-    b.sort();
-    assert_eq!(a, b);
-    for name in PlannerKind::NAMES {
-        assert_eq!(name.parse::<PlannerKind>().unwrap().name(), *name);
+fn validation_accepts_exactly_the_planner_names() {
+    use strum::IntoEnumIterator;
+    let tiny = std::fs::read_to_string("../../examples/tiny.json").unwrap();
+    let with_planner = |name: &str| {
+        let mut v: serde_json::Value = serde_json::from_str(&tiny).unwrap();
+        v["solver"] = serde_json::json!({ "planner": name });
+        itags::problem::Problem::parse(&v.to_string(), None)
+    };
+    let names: Vec<&str> = PlannerKind::iter().map(PlannerKind::name).collect();
+    assert_eq!(names, ["lazy-prm", "visibility", "straight"]);
+    for kind in PlannerKind::iter() {
+        assert_eq!(kind.name().parse::<PlannerKind>(), Ok(kind));
+        let (p, _) = with_planner(kind.name()).unwrap();
+        assert_eq!(p.solver_options().planner, Some(kind));
     }
-    assert!("rrt".parse::<PlannerKind>().is_err());
+    let report = with_planner("rrt").unwrap_err();
+    let text = report.diagnostics[0].to_string();
+    assert!(text.contains("unknown planner \"rrt\""), "{text}");
+    assert!(text.contains("lazy-prm, visibility, straight"), "{text}");
 }
 
 #[test]

@@ -3,8 +3,9 @@
 
 use itags::domain::random::{random_allocation, RandomProblem};
 use itags::motion::{Motion, PlannerKind};
+use itags::problem::Allocation;
 use itags::problem::{Problem, TaskId};
-use itags::schedule::{optimal_makespan, Allocation, Schedule, Scheduler, TabuParams};
+use itags::schedule::{optimal_makespan, Schedule, Scheduler, TabuParams};
 use rand::seq::SliceRandom;
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64Mcg;

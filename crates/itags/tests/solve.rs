@@ -4,11 +4,11 @@
 
 use std::time::Duration;
 
-use itags::allocate::{Algorithm, SolveOptions, Solver, Status};
 use itags::domain::random::RandomProblem;
 use itags::motion::PlannerKind;
 use itags::problem::Problem;
 use itags::solution::verify;
+use itags::solve::{Algorithm, SolveOptions, Solver, Status};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64Mcg;
 
@@ -67,7 +67,7 @@ fn every_solution_verifies_on_200_random_problems() {
                     }
                     Status::Limit => {
                         assert!(outcome.solution.tasks.is_none());
-                        assert_eq!(outcome.solution.status, "limit");
+                        assert_eq!(outcome.solution.status, Status::Limit);
                         limited += 1;
                     }
                     Status::Infeasible | Status::Incomplete => panic!(
@@ -189,7 +189,7 @@ fn unreachable_tasks_are_infeasible_before_any_search() {
         "{reason}"
     );
     assert_eq!(outcome.stats.expanded, 0);
-    assert_eq!(outcome.solution.status, "infeasible");
+    assert_eq!(outcome.solution.status, Status::Infeasible);
 }
 
 #[test]

@@ -806,7 +806,7 @@ fn serial_schedule(p: &Problem, motion: &Motion) -> Option<SolutionFile> {
     Some(SolutionFile {
         format: "itags-solution/1".to_string(),
         problem: p.name().to_string(),
-        status: "solved".to_string(),
+        status: itags::solution::Status::Solved,
         reason: None,
         makespan: Some(now),
         allocation: Some(allocation),

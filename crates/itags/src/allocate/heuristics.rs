@@ -5,16 +5,15 @@
 //! "mimics breadth-first search") and the authors' code use this one, so
 //! alpha = 0 is pure APR and alpha = 1 pure NSQ.
 
-use crate::problem::{Problem, TaskId};
-use crate::schedule::Allocation;
+use crate::problem::traits::{total_required, trait_mismatch};
+use crate::problem::{Allocation, Problem};
 
 /// Allocation Percentage Remaining: the unmet share of the required traits,
 /// ||max(Y* - A Q, 0)||_1,1 / ||Y*||_1,1 (0 when nothing is required).
 ///
 /// ```
 /// use itags::allocate::heuristics::apr;
-/// use itags::problem::{Problem, RobotId, TaskId};
-/// use itags::schedule::Allocation;
+/// use itags::problem::{Allocation, Problem, RobotId, TaskId};
 /// let text = r#"{"format": "itags-problem/1", "name": "p", "traits": ["w"], "map": "open",
 ///   "species": [{"name": "s", "traits": {"w": 2}, "speed": 1, "space": "ground"}],
 ///   "robots": [{"name": "a", "species": "s", "at": [0, 0]}, {"name": "b", "species": "s", "at": [0, 0]}],
@@ -26,45 +25,26 @@ use crate::schedule::Allocation;
 /// assert_eq!(apr(&p, &a), 0.5);
 /// ```
 pub fn apr(problem: &Problem, alloc: &Allocation) -> f64 {
-    let total: f64 = (0..problem.tasks().len())
-        .flat_map(|t| problem.desired_traits().row(t).iter().copied())
-        .sum();
-    if total <= 0.0 {
-        return 0.0;
-    }
-    trait_mismatch(problem, alloc) / total
+    apr_of(trait_mismatch(problem, alloc), total_required(problem))
 }
 
-/// The trait mismatch error ||max(Y* - A Q, 0)||_1,1.
-pub fn trait_mismatch(problem: &Problem, alloc: &Allocation) -> f64 {
-    (0..problem.tasks().len())
-        .map(|t| task_mismatch(problem, alloc, TaskId::from(t)))
-        .sum()
-}
-
-/// One task's row of the mismatch, summed over traits.
-pub fn task_mismatch(problem: &Problem, alloc: &Allocation, task: TaskId) -> f64 {
-    let (q, y) = (problem.robot_traits(), problem.desired_traits());
-    (0..problem.traits().len())
-        .map(|u| {
-            let have: f64 = alloc.coalition(task).map(|r| q.get(r.index(), u)).sum();
-            unmet(y.get(task.index(), u), have)
-        })
-        .sum()
-}
-
-/// How much of `need` is still missing when `have` is given; shortfalls
-/// within the trait tolerance count as met.
-pub fn unmet(need: f64, have: f64) -> f64 {
-    if have >= need * (1.0 - crate::problem::TRAIT_TOLERANCE) {
-        0.0
+/// APR from a trait mismatch and ||Y*||_1,1 (0 when nothing is required).
+pub fn apr_of(mismatch: f64, total: f64) -> f64 {
+    if total > 0.0 {
+        mismatch / total
     } else {
-        need - have
+        0.0
     }
 }
 
 /// Normalised Schedule Quality: (C - C_best) / (C_worst - C_best), clamped
 /// to [0, 1] (0 when the two references coincide).
+///
+/// ```
+/// use itags::allocate::heuristics::nsq;
+/// assert_eq!(nsq(150.0, 100.0, 200.0), 0.5);
+/// assert_eq!(nsq(250.0, 100.0, 200.0), 1.0);
+/// ```
 pub fn nsq(makespan: f64, best: f64, worst: f64) -> f64 {
     if worst <= best {
         return 0.0;
@@ -73,6 +53,12 @@ pub fn nsq(makespan: f64, best: f64, worst: f64) -> f64 {
 }
 
 /// TETAQ = (1 - alpha) * APR + alpha * NSQ.
+///
+/// ```
+/// use itags::allocate::heuristics::tetaq;
+/// assert_eq!(tetaq(0.0, 0.4, 0.9), 0.4); // pure APR
+/// assert_eq!(tetaq(1.0, 0.4, 0.9), 0.9); // pure NSQ
+/// ```
 pub fn tetaq(alpha: f64, apr: f64, nsq: f64) -> f64 {
     (1.0 - alpha) * apr + alpha * nsq
 }

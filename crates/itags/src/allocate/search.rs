@@ -6,14 +6,17 @@ use std::collections::{BinaryHeap, HashSet};
 use std::time::Instant;
 
 use rayon::prelude::*;
+use serde::Serialize;
 
-use super::bytes::bytes_text;
-use super::heuristics::{nsq, tetaq, trait_mismatch, unmet};
-use super::{Algorithm, Outcome, Progress, SearchStats, SolveOptions, Status};
+use super::heuristics::{apr_of, nsq, tetaq};
+use super::{Progress, SearchOptions, SearchOutcome, SearchStats};
+use crate::bytes::bytes_text;
 use crate::motion::Motion;
-use crate::problem::{Problem, RobotId, TaskId};
+use crate::problem::traits::{brought, total_required, trait_mismatch, trait_unmet, unmet};
+use crate::problem::{Algorithm, Allocation, PlannerKind, Problem, RobotId, TaskId};
 use crate::schedule::solution::{solution_file, unsolved_file};
-use crate::schedule::{Allocation, Schedule, Scheduler};
+use crate::schedule::{Schedule, Scheduler};
+use crate::solution::Status;
 
 struct Node {
     alloc: Allocation,
@@ -65,15 +68,12 @@ fn seen_bytes(alloc: &Allocation) -> u64 {
 /// The children worth generating: a robot on a task that still lacks a
 /// trait the robot has.
 fn children(problem: &Problem, alloc: &Allocation) -> Vec<(TaskId, RobotId)> {
-    let (q, y) = (problem.robot_traits(), problem.desired_traits());
+    let q = problem.robot_traits();
     let traits = problem.traits().len();
     let mut out = Vec::new();
     for t in (0..problem.tasks().len()).map(TaskId::from) {
         let lacking: Vec<usize> = (0..traits)
-            .filter(|&u| {
-                let have: f64 = alloc.coalition(t).map(|r| q.get(r.index(), u)).sum();
-                unmet(y.get(t.index(), u), have) > 0.0
-            })
+            .filter(|&u| trait_unmet(problem, t, alloc.coalition(t), u) > 0.0)
             .collect();
         if lacking.is_empty() {
             continue;
@@ -90,12 +90,12 @@ fn children(problem: &Problem, alloc: &Allocation) -> Vec<(TaskId, RobotId)> {
 /// Whether the robots that can reach each task could meet it at all; the
 /// first task that no allocation can satisfy, in words.
 fn reachability(problem: &Problem, motion: &Motion) -> Option<String> {
-    let (q, y) = (problem.robot_traits(), problem.desired_traits());
+    let y = problem.desired_traits();
     for (t, task) in problem.tasks().iter().enumerate() {
         if task.is_milestone() {
             continue;
         }
-        let able: Vec<usize> = (0..problem.robots().len())
+        let able: Vec<RobotId> = (0..problem.robots().len())
             .filter(|&r| {
                 let robot = &problem.robots()[r];
                 motion
@@ -105,10 +105,11 @@ fn reachability(problem: &Problem, motion: &Motion) -> Option<String> {
                         .length(robot.species, task.from.point, task.to.point)
                         .is_ok()
             })
+            .map(RobotId::from)
             .collect();
         for (u, name) in problem.traits().iter().enumerate() {
-            // fold from +0: an empty f64 sum is -0, which prints as "-0".
-            let have = able.iter().map(|&r| q.get(r, u)).fold(0.0, |a, b| a + b);
+            // + 0.0: an empty f64 sum is -0, which prints as "-0".
+            let have = brought(problem, able.iter().copied(), u) + 0.0;
             if unmet(y.get(t, u), have) > 0.0 {
                 return Some(format!(
                     "task \"{}\" needs {name} {}, but the robots that can reach it have only {have}",
@@ -121,39 +122,302 @@ fn reachability(problem: &Problem, motion: &Motion) -> Option<String> {
     None
 }
 
+/// Runs `f`, adding the seconds it takes to `total`.
+fn timed<T>(total: &mut f64, f: impl FnOnce() -> T) -> T {
+    let t = Instant::now();
+    let out = f();
+    *total += t.elapsed().as_secs_f64();
+    out
+}
+
 pub(super) fn run(
     problem: &Problem,
-    options: &SolveOptions,
-    mut progress: impl FnMut(&Progress),
-) -> Outcome {
+    options: &SearchOptions,
+    progress: impl FnMut(&Progress),
+) -> SearchOutcome {
     let clock = Instant::now();
     let motion = Motion::new(problem, options.planner, options.seed);
     let scheduler = Scheduler::new(problem, &motion, options.tabu);
-    let mut stats = SearchStats {
-        makespan_best: scheduler.best_makespan(),
-        makespan_worst: scheduler.worst_makespan(),
-        best_apr: 1.0,
-        ..SearchStats::default()
+    let search = Search {
+        problem,
+        options,
+        motion: &motion,
+        stats: SearchStats {
+            makespan_best: scheduler.best_makespan(),
+            makespan_worst: scheduler.worst_makespan(),
+            best_apr: 1.0,
+            ..SearchStats::default()
+        },
+        scheduler,
+        clock,
+        total_required: total_required(problem),
+        scheduling: 0.0,
+        open: BinaryHeap::new(),
+        seen: HashSet::new(),
+        memory: 0,
+        seq: 0,
+        progress,
+        last_report: Instant::now(),
     };
-    let total: f64 = (0..problem.tasks().len())
-        .flat_map(|t| problem.desired_traits().row(t).iter().copied())
-        .sum();
-    let apr_of = |mismatch: f64| if total > 0.0 { mismatch / total } else { 0.0 };
-    let mut scheduling = 0.0f64;
-    let timed = |scheduling: &mut f64, f: &mut dyn FnMut()| {
-        let t = Instant::now();
-        f();
-        *scheduling += t.elapsed().as_secs_f64();
-    };
+    search.run()
+}
 
-    let finish = |status: Status,
-                  reason: Option<String>,
-                  found: Option<(Allocation, Schedule)>,
-                  mut stats: SearchStats,
-                  scheduling: f64| {
-        stats.seconds = clock.elapsed().as_secs_f64();
-        stats.scheduling_seconds = scheduling;
-        stats.allocation_seconds = (stats.seconds - scheduling).max(0.0);
+/// One search in progress: the open list, the seen set and the counters.
+struct Search<'a, F> {
+    problem: &'a Problem,
+    options: &'a SearchOptions,
+    motion: &'a Motion,
+    scheduler: Scheduler<'a>,
+    clock: Instant,
+    /// ||Y*||_1,1, the denominator of APR.
+    total_required: f64,
+    stats: SearchStats,
+    /// Seconds spent scheduling so far.
+    scheduling: f64,
+    open: BinaryHeap<Node>,
+    seen: HashSet<Allocation>,
+    /// Bytes the open list and the seen set hold (see `Node::bytes`).
+    memory: u64,
+    /// The number of the last node generated (ties break to the earliest).
+    seq: u64,
+    progress: F,
+    last_report: Instant,
+}
+
+/// How an iteration of the search ended the run.
+type Ending = (Status, Option<String>, Option<(Allocation, Schedule)>);
+
+impl<F: FnMut(&Progress)> Search<'_, F> {
+    fn run(mut self) -> SearchOutcome {
+        let ending = self.search();
+        self.finish(ending)
+    }
+
+    fn search(&mut self) -> Ending {
+        let (problem, motion) = (self.problem, self.motion);
+        if let Some(reason) = timed(&mut self.scheduling, || reachability(problem, motion)) {
+            return (Status::Infeasible, Some(reason), None);
+        }
+        if let Err(e) = self.push_root() {
+            return (Status::Infeasible, Some(e), None);
+        }
+        while let Some(node) = self.open.pop() {
+            self.memory -= node.bytes();
+            self.report_progress();
+            if let Some(why) = self.limit_before_expanding() {
+                return (Status::Limit, Some(why), None);
+            }
+            if node.mismatch <= 0.0 {
+                match self.complete(node) {
+                    Some(found) => return (Status::Solved, None, Some(found)),
+                    None => continue,
+                }
+            }
+            self.expand(node);
+            if let Some(why) = self.limit_after_expanding() {
+                return (Status::Limit, Some(why), None);
+            }
+        }
+        let why =
+            "every allocation that meets the traits was pruned: some move a robot needs is impossible";
+        (Status::Infeasible, Some(why.to_string()), None)
+    }
+
+    /// The empty allocation (scheduled for ITAGS), into the open list.
+    fn push_root(&mut self) -> Result<(), String> {
+        let alloc = Allocation::for_problem(self.problem);
+        let mut schedule = None;
+        if !self.options.sequential {
+            let scheduler = &self.scheduler;
+            let s = timed(&mut self.scheduling, || scheduler.schedule(&alloc));
+            schedule = Some(s.map_err(|e| e.to_string())?);
+        }
+        let mismatch = trait_mismatch(self.problem, &alloc);
+        self.memory = seen_bytes(&alloc);
+        self.seen.insert(alloc.clone());
+        let root = Node {
+            alloc,
+            schedule,
+            mismatch,
+            key: 0.0,
+            seq: self.seq,
+        };
+        self.memory += root.bytes();
+        self.open.push(root);
+        self.stats.best_apr = apr_of(mismatch, self.total_required);
+        Ok(())
+    }
+
+    fn report_progress(&mut self) {
+        if self.last_report.elapsed().as_secs_f64() < 0.25 {
+            return;
+        }
+        self.last_report = Instant::now();
+        (self.progress)(&Progress {
+            seconds: self.clock.elapsed().as_secs_f64(),
+            expanded: self.stats.expanded,
+            generated: self.stats.generated,
+            open: self.open.len() as u64,
+            best_apr: self.stats.best_apr,
+        });
+    }
+
+    /// The time and node limits, checked as each node is popped.
+    fn limit_before_expanding(&self) -> Option<String> {
+        if let Some(limit) = self.options.time_limit {
+            if self.clock.elapsed() >= limit {
+                return Some(format!(
+                    "time limit of {:.3} s reached",
+                    limit.as_secs_f64()
+                ));
+            }
+        }
+        if self
+            .options
+            .node_limit
+            .is_some_and(|n| self.stats.expanded >= n)
+        {
+            let n = self.stats.expanded;
+            return Some(format!("node limit of {n} expansions reached"));
+        }
+        None
+    }
+
+    /// The memory and open-list limits, checked after each expansion.
+    fn limit_after_expanding(&self) -> Option<String> {
+        if let Some(limit) = self.options.memory_limit.filter(|&n| self.memory > n) {
+            return Some(format!(
+                "memory limit of {} reached ({} open nodes, {} allocations seen)",
+                bytes_text(limit),
+                self.open.len(),
+                self.seen.len()
+            ));
+        }
+        if self
+            .options
+            .open_limit
+            .is_some_and(|n| self.open.len() as u64 > n)
+        {
+            let n = self.open.len();
+            return Some(format!("open list limit of {n} nodes reached"));
+        }
+        None
+    }
+
+    /// A node whose traits are met: a solution once it has a (final,
+    /// improved) schedule; None (pruned) when it has none.
+    fn complete(&mut self, node: Node) -> Option<(Allocation, Schedule)> {
+        let (scheduler, iterations) = (&self.scheduler, self.options.tabu.iterations);
+        let result = timed(&mut self.scheduling, || match &node.schedule {
+            Some(s) => scheduler
+                .prepare(&node.alloc)
+                .and_then(|p| p.improve(s, iterations)),
+            None => scheduler.schedule(&node.alloc),
+        });
+        self.stats.evaluated += u64::from(node.schedule.is_none());
+        match result {
+            Ok(s) => Some((node.alloc, s)),
+            Err(_) => {
+                self.stats.pruned_motion += 1;
+                None
+            }
+        }
+    }
+
+    /// Generates the node's new children, schedules them (ITAGS) and puts
+    /// the feasible ones in the open list.
+    fn expand(&mut self, node: Node) {
+        self.stats.expanded += 1;
+        let mut allocs = Vec::new();
+        let mut candidates = Vec::new();
+        for (t, r) in children(self.problem, &node.alloc) {
+            let child = node.alloc.with(t, r);
+            if self.seen.contains(&child) {
+                self.stats.duplicates += 1;
+                continue;
+            }
+            self.memory += seen_bytes(&child);
+            self.seen.insert(child.clone());
+            allocs.push(child);
+            candidates.push((t, r));
+        }
+        self.stats.generated += candidates.len() as u64;
+        let results = self.schedule_children(&node, &candidates);
+        for (result, alloc) in results.into_iter().zip(allocs) {
+            self.push_child(alloc, result);
+        }
+        self.stats.open_peak = self.stats.open_peak.max(self.open.len() as u64);
+        self.stats.memory_peak = self.stats.memory_peak.max(self.memory);
+    }
+
+    /// The schedule of each child (ITAGS), in parallel; the results come
+    /// back in candidate order whatever the number of threads. All None for
+    /// ITAGS_S, or when the parent cannot be prepared.
+    fn schedule_children(
+        &mut self,
+        node: &Node,
+        candidates: &[(TaskId, RobotId)],
+    ) -> Vec<Option<Result<Schedule, ()>>> {
+        let none = || vec![None; candidates.len()];
+        let Some(parent) = &node.schedule else {
+            return none();
+        };
+        let (scheduler, iterations) = (&self.scheduler, self.options.expand_iterations);
+        timed(&mut self.scheduling, || {
+            let Ok(prepared) = scheduler.prepare(&node.alloc) else {
+                return none();
+            };
+            let parent = prepared
+                .improve(parent, iterations)
+                .unwrap_or_else(|_| parent.clone());
+            candidates
+                .par_iter()
+                .map(|&(t, r)| Some(prepared.child(&parent, r, t, 0).map_err(|_| ())))
+                .collect()
+        })
+    }
+
+    /// A child into the open list, keyed by TETAQ (ITAGS) or APR (ITAGS_S);
+    /// an ITAGS child without a schedule is pruned.
+    fn push_child(&mut self, alloc: Allocation, result: Option<Result<Schedule, ()>>) {
+        // Summed afresh (not updated) so that a met allocation is exactly 0.
+        let mismatch = trait_mismatch(self.problem, &alloc);
+        let a = apr_of(mismatch, self.total_required);
+        let (schedule, key) = match (self.options.sequential, result) {
+            (false, Some(Ok(s))) => {
+                self.stats.evaluated += 1;
+                let (best, worst) = (self.stats.makespan_best, self.stats.makespan_worst);
+                let k = tetaq(self.options.alpha, a, nsq(s.makespan, best, worst));
+                (Some(s), k)
+            }
+            (false, _) => {
+                self.stats.evaluated += 1;
+                self.stats.pruned_motion += 1;
+                return;
+            }
+            // ITAGS_S: APR alone, no schedule until the traits are met.
+            (true, _) => (None, a),
+        };
+        self.stats.best_apr = self.stats.best_apr.min(a);
+        self.seq += 1;
+        let child = Node {
+            alloc,
+            schedule,
+            mismatch,
+            key,
+            seq: self.seq,
+        };
+        self.memory += child.bytes();
+        self.open.push(child);
+    }
+
+    /// The outcome: stats completed, the solution file written.
+    fn finish(mut self, (status, reason, found): Ending) -> SearchOutcome {
+        let (problem, motion) = (self.problem, self.motion);
+        let stats = &mut self.stats;
+        stats.seconds = self.clock.elapsed().as_secs_f64();
+        stats.scheduling_seconds = self.scheduling;
+        stats.allocation_seconds = (stats.seconds - self.scheduling).max(0.0);
         let m = motion.stats();
         stats.motion_seconds = m.planning_seconds;
         stats.motion_queries = m.queries;
@@ -163,238 +427,41 @@ pub(super) fn run(
             stats.tasks_completed = stats.tasks_allocated;
         }
         let mut file = match (&found, status) {
-            (Some((a, s)), Status::Solved) => match solution_file(problem, &motion, a, s) {
+            (Some((a, s)), Status::Solved) => match solution_file(problem, motion, a, s) {
                 Ok(f) => f,
-                Err(e) => unsolved_file(problem, "infeasible", e.to_string()),
+                Err(e) => unsolved_file(problem, Status::Infeasible, e.to_string()),
             },
-            _ => unsolved_file(problem, status.name(), reason.clone().unwrap_or_default()),
+            _ => unsolved_file(problem, status, reason.clone().unwrap_or_default()),
         };
-        file.stats = stats_json(options, &stats);
-        let (allocation, schedule) = found.map_or((None, None), |(a, s)| (Some(a), Some(s)));
-        Outcome {
+        let o = self.options;
+        file.set_stats(&StatsDoc {
+            algorithm: if o.sequential {
+                Algorithm::Sequential
+            } else {
+                Algorithm::Itags
+            },
+            alpha: o.alpha,
+            planner: o.planner,
+            seed: o.seed,
+            stats: &*stats,
+        });
+        SearchOutcome {
             status,
             reason,
-            allocation,
-            schedule,
-            stats,
+            found,
+            stats: self.stats,
             solution: file,
         }
-    };
-
-    let mut reason = None;
-    timed(&mut scheduling, &mut || {
-        reason = reachability(problem, &motion)
-    });
-    if let Some(reason) = reason {
-        return finish(Status::Infeasible, Some(reason), None, stats, scheduling);
     }
-
-    let root_alloc = Allocation::for_problem(problem);
-    let mut root_schedule = None;
-    if options.algorithm == Algorithm::Itags {
-        let mut r = None;
-        timed(&mut scheduling, &mut || {
-            r = Some(scheduler.schedule(&root_alloc))
-        });
-        match r.expect("set above") {
-            Ok(s) => root_schedule = Some(s),
-            Err(e) => {
-                return finish(
-                    Status::Infeasible,
-                    Some(e.to_string()),
-                    None,
-                    stats,
-                    scheduling,
-                )
-            }
-        }
-    }
-    let root_mismatch = trait_mismatch(problem, &root_alloc);
-    let mut open = BinaryHeap::new();
-    let mut seen: HashSet<Allocation> = HashSet::new();
-    let mut memory = seen_bytes(&root_alloc);
-    seen.insert(root_alloc.clone());
-    let mut seq = 0u64;
-    let root = Node {
-        alloc: root_alloc,
-        schedule: root_schedule,
-        mismatch: root_mismatch,
-        key: 0.0,
-        seq,
-    };
-    memory += root.bytes();
-    open.push(root);
-    stats.best_apr = apr_of(root_mismatch);
-    let mut last_report = Instant::now();
-
-    while let Some(node) = open.pop() {
-        memory -= node.bytes();
-        if last_report.elapsed().as_secs_f64() >= 0.25 {
-            last_report = Instant::now();
-            progress(&Progress {
-                seconds: clock.elapsed().as_secs_f64(),
-                expanded: stats.expanded,
-                generated: stats.generated,
-                open: open.len() as u64,
-                best_apr: stats.best_apr,
-            });
-        }
-        if let Some(limit) = options.time_limit {
-            if clock.elapsed() >= limit {
-                let why = format!("time limit of {:.3} s reached", limit.as_secs_f64());
-                return finish(Status::Limit, Some(why), None, stats, scheduling);
-            }
-        }
-        if options.node_limit.is_some_and(|n| stats.expanded >= n) {
-            let why = format!("node limit of {} expansions reached", stats.expanded);
-            return finish(Status::Limit, Some(why), None, stats, scheduling);
-        }
-
-        if node.mismatch <= 0.0 {
-            // Traits met: a solution once it has a (final, improved) schedule.
-            let mut result = None;
-            timed(&mut scheduling, &mut || {
-                result = Some(match &node.schedule {
-                    Some(s) => scheduler
-                        .prepare(&node.alloc)
-                        .and_then(|p| p.improve(s, options.tabu.iterations)),
-                    None => scheduler.schedule(&node.alloc),
-                });
-            });
-            stats.evaluated += u64::from(node.schedule.is_none());
-            match result.expect("set above") {
-                Ok(s) => {
-                    return finish(
-                        Status::Solved,
-                        None,
-                        Some((node.alloc, s)),
-                        stats,
-                        scheduling,
-                    )
-                }
-                Err(_) => {
-                    stats.pruned_motion += 1;
-                    continue;
-                }
-            }
-        }
-
-        stats.expanded += 1;
-        let mut allocs = Vec::new();
-        let candidates: Vec<(TaskId, RobotId)> = children(problem, &node.alloc)
-            .into_iter()
-            .filter(|&(t, r)| {
-                let child = node.alloc.with(t, r);
-                let fresh = !seen.contains(&child);
-                if fresh {
-                    memory += seen_bytes(&child);
-                    seen.insert(child.clone());
-                    allocs.push(child);
-                }
-                stats.duplicates += u64::from(!fresh);
-                fresh
-            })
-            .collect();
-        stats.generated += candidates.len() as u64;
-
-        // The schedule of each child (ITAGS), in parallel; the results come
-        // back in candidate order whatever the number of threads.
-        let mut results: Vec<Option<Result<Schedule, ()>>> = vec![None; candidates.len()];
-        if let Some(parent) = &node.schedule {
-            timed(&mut scheduling, &mut || {
-                let Ok(prepared) = scheduler.prepare(&node.alloc) else {
-                    return;
-                };
-                let parent = prepared
-                    .improve(parent, options.expand_iterations)
-                    .unwrap_or_else(|_| parent.clone());
-                results = candidates
-                    .par_iter()
-                    .map(|&(t, r)| Some(prepared.child(&parent, r, t, 0).map_err(|_| ())))
-                    .collect();
-            });
-        }
-        for (result, alloc) in results.into_iter().zip(allocs) {
-            // Summed afresh (not updated) so that a met allocation is exactly 0.
-            let mismatch = trait_mismatch(problem, &alloc);
-            let a = apr_of(mismatch);
-            let (schedule, key) = match (options.algorithm, result) {
-                (Algorithm::Itags, Some(Ok(s))) => {
-                    stats.evaluated += 1;
-                    let k = tetaq(
-                        options.alpha,
-                        a,
-                        nsq(s.makespan, stats.makespan_best, stats.makespan_worst),
-                    );
-                    (Some(s), k)
-                }
-                (Algorithm::Itags, _) => {
-                    stats.evaluated += 1;
-                    stats.pruned_motion += 1;
-                    continue;
-                }
-                // ITAGS_S: APR alone, no schedule until the traits are met.
-                _ => (None, a),
-            };
-            stats.best_apr = stats.best_apr.min(a);
-            seq += 1;
-            let child = Node {
-                alloc,
-                schedule,
-                mismatch,
-                key,
-                seq,
-            };
-            memory += child.bytes();
-            open.push(child);
-        }
-        stats.open_peak = stats.open_peak.max(open.len() as u64);
-        stats.memory_peak = stats.memory_peak.max(memory);
-        if let Some(limit) = options.memory_limit.filter(|&n| memory > n) {
-            let why = format!(
-                "memory limit of {} reached ({} open nodes, {} allocations seen)",
-                bytes_text(limit),
-                open.len(),
-                seen.len()
-            );
-            return finish(Status::Limit, Some(why), None, stats, scheduling);
-        }
-        if options.open_limit.is_some_and(|n| open.len() as u64 > n) {
-            let why = format!("open list limit of {} nodes reached", open.len());
-            return finish(Status::Limit, Some(why), None, stats, scheduling);
-        }
-    }
-    let why =
-        "every allocation that meets the traits was pruned: some move a robot needs is impossible"
-            .to_string();
-    finish(Status::Infeasible, Some(why), None, stats, scheduling)
 }
 
-fn stats_json(
-    options: &SolveOptions,
-    s: &SearchStats,
-) -> serde_json::Map<String, serde_json::Value> {
-    let v = serde_json::json!({
-        "algorithm": options.algorithm.name(),
-        "alpha": options.alpha,
-        "planner": options.planner.name(),
-        "seed": options.seed,
-        "seconds": s.seconds,
-        "allocation_seconds": s.allocation_seconds,
-        "scheduling_seconds": s.scheduling_seconds,
-        "motion_seconds": s.motion_seconds,
-        "nodes_expanded": s.expanded,
-        "nodes_generated": s.generated,
-        "nodes_evaluated": s.evaluated,
-        "nodes_duplicate": s.duplicates,
-        "nodes_pruned": {"motion": s.pruned_motion},
-        "open_peak": s.open_peak,
-        "memory_peak_bytes": s.memory_peak,
-        "motion_queries": s.motion_queries,
-        "motion_cache_hits": s.motion_cache_hits,
-        "makespan_best": s.makespan_best,
-        "makespan_worst": s.makespan_worst,
-        "best_apr": s.best_apr,
-    });
-    v.as_object().cloned().unwrap_or_default()
+/// A solution file's `stats`: the options, then the measurements.
+#[derive(Serialize)]
+struct StatsDoc<'s> {
+    algorithm: Algorithm,
+    alpha: f64,
+    planner: PlannerKind,
+    seed: u64,
+    #[serde(flatten)]
+    stats: &'s SearchStats,
 }

@@ -94,11 +94,12 @@
 //!   no decision.
 //!
 //! ```
-//! use itags::baselines::{run, Baseline, BaselineOptions, BaselineStatus};
+//! use itags::baselines::{run, Baseline, BaselineOptions};
 //! use itags::problem::Problem;
+//! use itags::solution::Status;
 //! let (problem, _) = Problem::load(std::path::Path::new("../../examples/tiny.json")).unwrap();
 //! let result = run(&problem, &BaselineOptions::new(Baseline::Cfla2));
-//! if result.status == BaselineStatus::Complete {
+//! if result.status == Status::Solved {
 //!     assert!(itags::solution::verify(&problem, &result.solution).is_empty());
 //! }
 //! ```
@@ -110,58 +111,60 @@ mod timeline;
 
 use std::time::{Duration, Instant};
 
-use crate::motion::{Motion, PlannerKind};
-use crate::problem::{PointId, Problem, RobotId, TaskId};
+use crate::motion::Motion;
+use crate::problem::{Algorithm, Allocation, PlannerKind, PointId, Problem, RobotId, TaskId};
 use crate::schedule::solution::unsolved_file;
-use crate::schedule::{Allocation, Schedule};
-use crate::solution::SolutionFile;
+use crate::schedule::Schedule;
+use crate::solution::{SolutionFile, Status};
+
+use serde::Serialize;
 
 use preprocess::Graph;
 use timeline::Timeline;
 
 /// Which baseline to run.
+/// Which baseline to run.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Baseline {
+    /// CFLA: ECF coalitions, one-step look-ahead.
     Cfla,
+    /// CFLA2: CFLA with the improved look-ahead.
     Cfla2,
+    /// CCF: robots head for the nearest task they can reach.
     Ccf,
 }
 
 impl Baseline {
-    pub const NAMES: &'static [&'static str] = &["cfla", "cfla2", "ccf"];
+    /// Every baseline, in the order of [`Algorithm`].
     pub const ALL: [Baseline; 3] = [Baseline::Cfla, Baseline::Cfla2, Baseline::Ccf];
 
+    /// The name in files and on the command line (that of its [`Algorithm`]).
     pub fn name(self) -> &'static str {
-        match self {
-            Baseline::Cfla => "cfla",
-            Baseline::Cfla2 => "cfla2",
-            Baseline::Ccf => "ccf",
+        Algorithm::from(self).name()
+    }
+}
+
+impl From<Baseline> for Algorithm {
+    fn from(b: Baseline) -> Algorithm {
+        match b {
+            Baseline::Cfla => Algorithm::Cfla,
+            Baseline::Cfla2 => Algorithm::Cfla2,
+            Baseline::Ccf => Algorithm::Ccf,
         }
     }
 }
 
-impl std::fmt::Display for Baseline {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.name())
+impl TryFrom<Algorithm> for Baseline {
+    /// The algorithm, which is a search, not a baseline.
+    type Error = Algorithm;
+    fn try_from(a: Algorithm) -> Result<Baseline, Algorithm> {
+        Baseline::ALL
+            .into_iter()
+            .find(|&b| Algorithm::from(b) == a)
+            .ok_or(a)
     }
 }
 
-impl std::str::FromStr for Baseline {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        match s {
-            "cfla" => Ok(Baseline::Cfla),
-            "cfla2" => Ok(Baseline::Cfla2),
-            "ccf" | "cts" => Ok(Baseline::Ccf),
-            _ => Err(format!(
-                "unknown baseline \"{s}\"; known: {}",
-                Baseline::NAMES.join(", ")
-            )),
-        }
-    }
-}
-
-/// Everything a run depends on. Same options and problem: same result.
 #[derive(Clone, Debug, PartialEq)]
 pub struct BaselineOptions {
     pub baseline: Baseline,
@@ -195,35 +198,20 @@ impl Default for BaselineOptions {
     }
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum BaselineStatus {
-    /// Every task was completed; the solution verifies.
-    Complete,
-    /// Stuck: not every task can finish (the reason says why, per task).
-    Incomplete,
-    /// The time limit ended the run first.
-    Limit,
-}
-
-impl BaselineStatus {
-    /// The solution file's status.
-    pub fn name(self) -> &'static str {
-        match self {
-            BaselineStatus::Complete => "solved",
-            BaselineStatus::Incomplete => "incomplete",
-            BaselineStatus::Limit => "limit",
-        }
-    }
-}
-
-/// What a run measured.
-#[derive(Clone, Debug, Default, PartialEq)]
+/// What a baseline run measured: the `stats` of its solution file.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
 pub struct BaselineStats {
+    /// Tasks in the problem.
     pub tasks: u64,
     /// Tasks any robot was ever sent to (milestones: that started), as
     /// CCF counts "allocated".
     pub tasks_allocated: u64,
+    /// Tasks whose workload was done.
     pub tasks_completed: u64,
+    /// `tasks_allocated / tasks` (1 when there is no task).
+    pub share_allocated: f64,
+    /// `tasks_completed / tasks` (1 when there is no task).
+    pub share_completed: f64,
     /// Time steps simulated: the run ended at `steps * step` seconds.
     pub steps: u64,
     pub seconds: f64,
@@ -273,7 +261,7 @@ pub struct Trace {
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct BaselineRun {
-    pub status: BaselineStatus,
+    pub status: Status,
     /// Why the run is not complete, in words, task by task.
     pub reason: Option<String>,
     /// The robots that worked on each task: its coalition, and (CCF) the
@@ -362,14 +350,14 @@ pub fn run(problem: &Problem, options: &BaselineOptions) -> BaselineRun {
             "the step must be a positive number of seconds, not {}",
             options.step
         );
-        let run = unstarted(problem, BaselineStatus::Incomplete, why, stats);
+        let run = unstarted(problem, Status::Incomplete, why, stats);
         return with_motion(run, &motion, clock, options);
     }
     let graph = Graph::build(problem, &motion, options.step, limit.deadline);
     stats.preprocessing_seconds = clock.elapsed().as_secs_f64();
     let Some(graph) = graph else {
         let why = "the time limit passed while building the complete graph".to_string();
-        let run = unstarted(problem, BaselineStatus::Limit, why, stats);
+        let run = unstarted(problem, Status::Limit, why, stats);
         return with_motion(run, &motion, clock, options);
     };
     let algorithm = Instant::now();
@@ -400,7 +388,7 @@ fn conclude(problem: &Problem, motion: &Motion, sim: Sim, mut stats: BaselineSta
         Stop::Done => match tl.solution(motion) {
             Ok((solution, schedule)) => {
                 return BaselineRun {
-                    status: BaselineStatus::Complete,
+                    status: Status::Solved,
                     reason: None,
                     allocation,
                     schedule: Some(schedule),
@@ -409,20 +397,17 @@ fn conclude(problem: &Problem, motion: &Motion, sim: Sim, mut stats: BaselineSta
                     trace,
                 };
             }
-            Err(e) => (BaselineStatus::Incomplete, e),
+            Err(e) => (Status::Incomplete, e),
         },
         Stop::Stuck => (
-            BaselineStatus::Incomplete,
+            Status::Incomplete,
             format!("nothing can change any more after {at}"),
         ),
         Stop::Horizon => (
-            BaselineStatus::Incomplete,
+            Status::Incomplete,
             format!("the horizon of {} steps was reached", tl.g.horizon),
         ),
-        Stop::Limit => (
-            BaselineStatus::Limit,
-            format!("the time limit was reached at {at}"),
-        ),
+        Stop::Limit => (Status::Limit, format!("the time limit was reached at {at}")),
     };
     let reason = format!(
         "{} of {n} tasks completed; {headline}{}{}",
@@ -435,7 +420,7 @@ fn conclude(problem: &Problem, motion: &Motion, sim: Sim, mut stats: BaselineSta
         reason: Some(reason.clone()),
         allocation,
         schedule: None,
-        solution: unsolved_file(problem, status.name(), reason),
+        solution: unsolved_file(problem, status, reason),
         stats,
         trace,
     }
@@ -444,7 +429,7 @@ fn conclude(problem: &Problem, motion: &Motion, sim: Sim, mut stats: BaselineSta
 /// A run that ended before its algorithm began.
 fn unstarted(
     problem: &Problem,
-    status: BaselineStatus,
+    status: Status,
     reason: String,
     stats: BaselineStats,
 ) -> BaselineRun {
@@ -454,7 +439,7 @@ fn unstarted(
         reason: Some(reason.clone()),
         allocation: Allocation::for_problem(problem),
         schedule: None,
-        solution: unsolved_file(problem, status.name(), reason),
+        solution: unsolved_file(problem, status, reason),
         stats,
         trace: Trace {
             tasks: vec![
@@ -472,6 +457,17 @@ fn unstarted(
 }
 
 /// The motion counters and total time, then every stat into the file.
+/// A solution file's `stats`: the options, then the measurements.
+#[derive(Serialize)]
+struct StatsDoc<'s> {
+    algorithm: Algorithm,
+    planner: PlannerKind,
+    seed: u64,
+    step: f64,
+    #[serde(flatten)]
+    stats: &'s BaselineStats,
+}
+
 fn with_motion(
     mut run: BaselineRun,
     motion: &Motion,
@@ -483,32 +479,22 @@ fn with_motion(
     run.stats.motion_queries = m.queries;
     run.stats.motion_cache_hits = m.hits;
     run.stats.seconds = clock.elapsed().as_secs_f64();
-    let s = &run.stats;
+    let s = &mut run.stats;
+    let tasks = s.tasks;
     let share = |x: u64| {
-        if s.tasks == 0 {
+        if tasks == 0 {
             1.0
         } else {
-            x as f64 / s.tasks as f64
+            x as f64 / tasks as f64
         }
     };
-    let v = serde_json::json!({
-            "algorithm": options.baseline.name(),
-            "planner": options.planner.name(),
-            "seed": options.seed,
-            "step": options.step,
-            "tasks": s.tasks,
-            "tasks_allocated": s.tasks_allocated,
-            "tasks_completed": s.tasks_completed,
-            "share_allocated": share(s.tasks_allocated),
-            "share_completed": share(s.tasks_completed),
-            "steps": s.steps,
-            "seconds": s.seconds,
-            "preprocessing_seconds": s.preprocessing_seconds,
-            "allocation_seconds": s.allocation_seconds,
-            "motion_seconds": s.motion_seconds,
-            "motion_queries": s.motion_queries,
-            "motion_cache_hits": s.motion_cache_hits,
+    (s.share_allocated, s.share_completed) = (share(s.tasks_allocated), share(s.tasks_completed));
+    run.solution.set_stats(&StatsDoc {
+        algorithm: options.baseline.into(),
+        planner: options.planner,
+        seed: options.seed,
+        step: options.step,
+        stats: &run.stats,
     });
-    run.solution.stats = v.as_object().cloned().unwrap_or_default();
     run
 }

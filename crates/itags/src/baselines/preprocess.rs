@@ -7,9 +7,9 @@
 
 use std::time::Instant;
 
-use crate::allocate::heuristics::unmet;
 use crate::motion::Motion;
-use crate::problem::{PointId, Problem};
+use crate::problem::traits::{brought, trait_unmet, unmet};
+use crate::problem::{PointId, Problem, RobotId, TaskId};
 
 /// The workload w_t of every task. Any constant gives the same durations;
 /// 1 makes u(t, c) the share of the task done per second.
@@ -162,22 +162,23 @@ impl<'p> Graph<'p> {
     /// Whether coalition `c` meets task `t`'s trait requirements (within
     /// the trait tolerance).
     pub fn meets(&self, t: usize, c: &[usize]) -> bool {
-        let (q, y) = (self.problem.robot_traits(), self.problem.desired_traits());
+        let robots = || c.iter().map(|&r| RobotId::from(r));
         (0..self.problem.traits().len())
-            .all(|u| unmet(y.get(t, u), c.iter().map(|&r| q.get(r, u)).sum()) == 0.0)
+            .all(|u| trait_unmet(self.problem, TaskId::from(t), robots(), u) == 0.0)
     }
 
     /// The unmet requirements of `t` under `c`, in words ("payload 3 of
     /// 4.9").
     pub fn shortfall(&self, t: usize, c: &[usize]) -> String {
-        let (q, y) = (self.problem.robot_traits(), self.problem.desired_traits());
+        let y = self.problem.desired_traits();
+        let robots = || c.iter().map(|&r| RobotId::from(r));
         let missing: Vec<String> = self
             .problem
             .traits()
             .iter()
             .enumerate()
             .filter_map(|(u, name)| {
-                let (need, have) = (y.get(t, u), c.iter().map(|&r| q.get(r, u)).sum::<f64>());
+                let (need, have) = (y.get(t, u), brought(self.problem, robots(), u));
                 (unmet(need, have) > 0.0)
                     .then(|| format!("{name} {} of {need}", (have * 1e9).round() / 1e9))
             })

@@ -7,8 +7,8 @@ use std::collections::BTreeMap;
 use super::preprocess::{before, steps_for, Graph};
 use super::{TaskTrace, Trace, Trip};
 use crate::motion::Motion;
-use crate::problem::{PointId, RobotId, TaskId};
-use crate::schedule::{Allocation, Schedule};
+use crate::problem::{Allocation, PointId, RobotId, TaskId};
+use crate::schedule::Schedule;
 use crate::solution::{Leg, RobotPlan, SolutionFile, TaskPlan};
 
 /// A task whose work has started: its interval is fixed.

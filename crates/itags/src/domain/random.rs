@@ -253,15 +253,16 @@ fn round(v: f64) -> f64 {
 /// use itags::problem::Problem;
 /// let (p, _) = Problem::from_file(&RandomProblem::default().generate(3), None).unwrap();
 /// let a = random_allocation(&p, 3);
-/// assert!(itags::schedule::solution::unmet_traits(&p, &a).is_empty());
+/// assert!(itags::problem::traits::shortfalls(&p, &a).is_empty());
 /// ```
 pub fn random_allocation(
     problem: &crate::problem::Problem,
     seed: u64,
-) -> crate::schedule::Allocation {
+) -> crate::problem::Allocation {
+    use crate::problem::traits::unmet;
     use crate::problem::{RobotId, TaskId};
     let mut rng = Pcg64Mcg::seed_from_u64(seed);
-    let mut a = crate::schedule::Allocation::for_problem(problem);
+    let mut a = crate::problem::Allocation::for_problem(problem);
     let (q, y) = (problem.robot_traits(), problem.desired_traits());
     let traits = problem.traits().len();
     for t in 0..problem.tasks().len() {
@@ -269,9 +270,7 @@ pub fn random_allocation(
         robots.shuffle(&mut rng);
         let mut have = vec![0.0; traits];
         for r in robots {
-            let lacking = |u: usize, have: &[f64]| {
-                have[u] < y.get(t, u) * (1.0 - crate::problem::TRAIT_TOLERANCE)
-            };
+            let lacking = |u: usize, have: &[f64]| unmet(y.get(t, u), have[u]) > 0.0;
             if !(0..traits).any(|u| lacking(u, &have)) {
                 break;
             }

@@ -33,6 +33,7 @@ use std::time::Instant;
 pub use freespace::{Corner, FreeSpace, NotFree};
 
 use crate::geometry::{polyline_length, Point, Rect};
+pub use crate::problem::PlannerKind;
 use crate::problem::{Map, PointId, Problem, SpeciesId};
 
 /// Why there is no path.
@@ -78,53 +79,23 @@ pub trait SpacePlanner: Send + Sync {
     fn plan(&self, from: Point, to: Point) -> Result<Vec<Point>, MotionError>;
 }
 
-/// The planners that can be chosen by name.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum PlannerKind {
-    Straight,
-    Visibility,
-    LazyPrm,
-}
-
-impl PlannerKind {
-    pub const NAMES: &'static [&'static str] = &["lazy-prm", "visibility", "straight"];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            PlannerKind::Straight => "straight",
-            PlannerKind::Visibility => "visibility",
-            PlannerKind::LazyPrm => "lazy-prm",
-        }
-    }
-
-    /// The planner for one free space; `seed` seeds sampling planners,
-    /// `area` bounds their sampling where the space is unbounded.
-    pub fn build(self, space: Arc<FreeSpace>, seed: u64, area: Rect) -> Box<dyn SpacePlanner> {
-        match self {
-            PlannerKind::Straight => Box::new(straight::Straight::new(space)),
-            PlannerKind::Visibility => Box::new(visibility::Visibility::new(space)),
-            PlannerKind::LazyPrm => Box::new(lazy_prm::LazyPrm::new(
-                space,
-                lazy_prm::LazyPrmOptions::default(),
-                seed,
-                area,
-            )),
-        }
-    }
-}
-
-impl std::str::FromStr for PlannerKind {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        match s {
-            "straight" => Ok(PlannerKind::Straight),
-            "visibility" => Ok(PlannerKind::Visibility),
-            "lazy-prm" => Ok(PlannerKind::LazyPrm),
-            _ => Err(format!(
-                "unknown planner \"{s}\"; known: {}",
-                PlannerKind::NAMES.join(", ")
-            )),
-        }
+/// The planner `kind` names, for one free space; `seed` seeds sampling
+/// planners, `area` bounds their sampling where the space is unbounded.
+pub fn planner_for(
+    kind: PlannerKind,
+    space: Arc<FreeSpace>,
+    seed: u64,
+    area: Rect,
+) -> Box<dyn SpacePlanner> {
+    match kind {
+        PlannerKind::Straight => Box::new(straight::Straight::new(space)),
+        PlannerKind::Visibility => Box::new(visibility::Visibility::new(space)),
+        PlannerKind::LazyPrm => Box::new(lazy_prm::LazyPrm::new(
+            space,
+            lazy_prm::LazyPrmOptions::default(),
+            seed,
+            area,
+        )),
     }
 }
 
@@ -242,6 +213,47 @@ impl Motion {
     /// such as visibility graphs and roadmaps are built on first use).
     /// `seed` seeds sampling planners; each free space gets its own stream.
     pub fn new(problem: &Problem, planner: PlannerKind, seed: u64) -> Motion {
+        Motion::with_planner(problem, seed, |space, seed, area| {
+            planner_for(planner, space, seed, area)
+        })
+    }
+
+    /// The motion layer with a planner of the caller's own: `make` is called
+    /// once per distinct free space, with the space, that space's seed
+    /// (derived from `seed`) and a box around every point of the problem
+    /// (for sampling where the space is unbounded). Answers are memoised
+    /// like those of the built-in planners, so the planner must be
+    /// deterministic (see [`SpacePlanner`]).
+    ///
+    /// ```
+    /// use std::sync::Arc;
+    /// use itags::geometry::Point;
+    /// use itags::motion::{FreeSpace, Motion, MotionError, SpacePlanner};
+    /// use itags::problem::{PointId, Problem, SpeciesId};
+    ///
+    /// /// Straight lines only, refusing any that leave the free space.
+    /// struct Beeline(Arc<FreeSpace>);
+    /// impl SpacePlanner for Beeline {
+    ///     fn plan(&self, from: Point, to: Point) -> Result<Vec<Point>, MotionError> {
+    ///         match self.0.segment_free(from, to) {
+    ///             true => Ok(vec![from, to]),
+    ///             false => Err(MotionError::Blocked),
+    ///         }
+    ///     }
+    /// }
+    ///
+    /// let (problem, _) = Problem::load(std::path::Path::new("../../examples/tiny.json")).unwrap();
+    /// let motion = Motion::with_planner(&problem, 0, |space, _seed, _area| Box::new(Beeline(space)));
+    /// let (a, b) = (problem.robots()[0].at.point, problem.tasks()[0].from.point);
+    /// let length = motion.length(SpeciesId(0), a, b).unwrap();
+    /// let (p, q) = (problem.points()[a.index()], problem.points()[b.index()]);
+    /// assert!((length - p.distance(q)).abs() < 1e-9);
+    /// ```
+    pub fn with_planner(
+        problem: &Problem,
+        seed: u64,
+        mut make: impl FnMut(Arc<FreeSpace>, u64, Rect) -> Box<dyn SpacePlanner>,
+    ) -> Motion {
         let (spaces, species_space) = free_spaces(problem);
         let n = problem.points().len();
         let area = Rect::around(problem.points().iter().copied())
@@ -257,7 +269,7 @@ impl Motion {
                 .into_iter()
                 .enumerate()
                 .map(|(i, space)| SpaceEntry {
-                    planner: planner.build(space.clone(), seed_for(seed, i), area),
+                    planner: make(space.clone(), seed_for(seed, i), area),
                     space,
                     memo: (0..n * (n + 1) / 2).map(|_| OnceLock::new()).collect(),
                 })

@@ -22,20 +22,25 @@
 //! assert_eq!(problem.robot_traits().row(1), &[5.0]);
 //! ```
 
+mod allocation;
 pub mod diagnostic;
 pub mod file;
 mod json;
 mod locate;
 mod network;
 pub mod robocup;
+mod solver;
+pub mod traits;
 mod validate;
 
 use std::path::{Path, PathBuf};
 
+pub use allocation::{read_allocation, Allocation};
 pub use diagnostic::{render, Diagnostic, JsonPath, Location, Report, Severity};
 pub use file::{ProblemFile, PROBLEM_FORMAT};
 pub use json::to_pretty_json;
 pub use network::TaskNetwork;
+pub use solver::{Algorithm, PlannerKind, SolverDefaults};
 pub use validate::{ALGORITHMS, PLANNERS, TRAIT_TOLERANCE};
 
 use crate::geometry::{disc_hits_ring, ring_contains, Point, Rect};
@@ -392,9 +397,14 @@ impl Problem {
         &self.desired_traits
     }
 
-    /// Solver defaults the file carries.
+    /// Solver defaults the file carries, as written.
     pub fn solver_defaults(&self) -> &file::SolverSpec {
         &self.solver
+    }
+
+    /// Solver defaults the file carries, typed.
+    pub fn solver_options(&self) -> SolverDefaults {
+        SolverDefaults::from_spec(&self.solver)
     }
 
     pub fn robot_species(&self, r: RobotId) -> &Species {

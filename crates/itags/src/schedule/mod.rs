@@ -21,15 +21,12 @@
 //! allocation search: the parent's order, the new task placed at the best
 //! position in the robot's sequence, then a short tabu pass.
 
-mod allocation;
 pub mod solution;
-
-pub use allocation::Allocation;
 
 use std::collections::BTreeMap;
 
 use crate::motion::{Motion, MotionError};
-use crate::problem::{Map, PointId, Problem, RobotId, SpeciesId, TaskId};
+use crate::problem::{Allocation, Map, PointId, Problem, RobotId, SpeciesId, TaskId};
 
 /// Parameters of the tabu search.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -3,10 +3,10 @@
 
 use std::collections::BTreeMap;
 
-use super::{Allocation, Schedule, ScheduleError};
+use super::{Schedule, ScheduleError};
 use crate::motion::Motion;
-use crate::problem::{Problem, RobotId, TaskId};
-use crate::solution::{Leg, RobotPlan, SolutionFile, TaskPlan, SOLUTION_FORMAT};
+use crate::problem::{Allocation, Problem, RobotId};
+use crate::solution::{Leg, RobotPlan, SolutionFile, Status, TaskPlan, SOLUTION_FORMAT};
 
 /// The solution file of a schedule. Legs depart when the robot's previous
 /// task ends (or at 0) and arrive after the travel time; the robot then
@@ -94,11 +94,11 @@ pub fn solution_file(
 }
 
 /// A solution file saying there is no solution, and why.
-pub fn unsolved_file(problem: &Problem, status: &str, reason: String) -> SolutionFile {
+pub fn unsolved_file(problem: &Problem, status: Status, reason: String) -> SolutionFile {
     SolutionFile {
         format: SOLUTION_FORMAT.to_string(),
         problem: problem.name().to_string(),
-        status: status.to_string(),
+        status,
         reason: Some(reason),
         makespan: None,
         allocation: None,
@@ -106,58 +106,4 @@ pub fn unsolved_file(problem: &Problem, status: &str, reason: String) -> Solutio
         robots: None,
         stats: serde_json::Map::new(),
     }
-}
-
-/// Reads an allocation file: a JSON object from task name to robot names.
-/// Tasks not named get no robot. Every unknown name is reported.
-pub fn read_allocation(problem: &Problem, text: &str) -> Result<Allocation, Vec<String>> {
-    let map: BTreeMap<String, Vec<String>> =
-        serde_json::from_str(text).map_err(|e| vec![format!("allocation file: {e}")])?;
-    let mut alloc = Allocation::for_problem(problem);
-    let mut errors = Vec::new();
-    for (task, robots) in &map {
-        let Some(t) = problem.task_by_name(task) else {
-            errors.push(format!("unknown task \"{task}\" in the allocation"));
-            continue;
-        };
-        for robot in robots {
-            match problem.robot_by_name(robot) {
-                Some(r) => {
-                    if !alloc.assign(t, r) {
-                        errors.push(format!(
-                            "robot \"{robot}\" is given twice to task \"{task}\""
-                        ));
-                    }
-                }
-                None => errors.push(format!(
-                    "unknown robot \"{robot}\" in the allocation of task \"{task}\""
-                )),
-            }
-        }
-    }
-    if errors.is_empty() {
-        Ok(alloc)
-    } else {
-        Err(errors)
-    }
-}
-
-/// The trait requirements an allocation leaves unmet: (task, trait, needed,
-/// given).
-pub fn unmet_traits(problem: &Problem, alloc: &Allocation) -> Vec<(String, String, f64, f64)> {
-    let (q, y) = (problem.robot_traits(), problem.desired_traits());
-    let mut out = Vec::new();
-    for (t, task) in problem.tasks().iter().enumerate() {
-        for (u, name) in problem.traits().iter().enumerate() {
-            let need = y.get(t, u);
-            let given: f64 = alloc
-                .coalition(TaskId::from(t))
-                .map(|r| q.get(r.index(), u))
-                .sum();
-            if need > 0.0 && given < need * (1.0 - crate::problem::TRAIT_TOLERANCE) {
-                out.push((task.name.clone(), name.clone(), need, given));
-            }
-        }
-    }
-    out
 }

@@ -3,8 +3,10 @@
 use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
+use strum::{Display, EnumIter, EnumString, IntoStaticStr};
 
 use crate::geometry::Point;
+use crate::names::{serde_by_name, unknown, UnknownName};
 
 /// The format tag this build reads and writes.
 pub const SOLUTION_FORMAT: &str = "itags-solution/1";
@@ -15,7 +17,7 @@ pub struct SolutionFile {
     /// The problem's name.
     pub problem: String,
     /// `solved`, or why there is no solution (`infeasible`, `limit`, ...).
-    pub status: String,
+    pub status: Status,
     /// Why there is no solution, in words (absent when solved).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub reason: Option<String>,
@@ -44,7 +46,7 @@ impl SolutionFile {
         SolutionFile {
             format: SOLUTION_FORMAT.to_string(),
             problem: problem.to_string(),
-            status: "solved".to_string(),
+            status: Status::Solved,
             reason: None,
             makespan: Some(makespan),
             allocation: Some(allocation),
@@ -53,7 +55,54 @@ impl SolutionFile {
             stats: serde_json::Map::new(),
         }
     }
+
+    /// Sets `stats` to `stats` written as a JSON object (its fields in
+    /// order); anything that does not serialise to an object leaves it empty.
+    pub fn set_stats(&mut self, stats: &impl Serialize) {
+        self.stats = match serde_json::to_value(stats) {
+            Ok(serde_json::Value::Object(map)) => map,
+            _ => serde_json::Map::new(),
+        };
+    }
 }
+
+/// How a run ended: the `status` of a solution file.
+///
+/// ```
+/// use itags::solution::Status;
+/// assert_eq!("limit".parse::<Status>(), Ok(Status::Limit));
+/// assert_eq!(Status::Solved.to_string(), "solved");
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Display, EnumIter, EnumString, IntoStaticStr)]
+#[strum(parse_err_ty = UnknownName, parse_err_fn = unknown_status)]
+pub enum Status {
+    /// Every task has a coalition, a time and paths.
+    #[strum(serialize = "solved")]
+    Solved,
+    /// No allocation can work; the reason says why.
+    #[strum(serialize = "infeasible")]
+    Infeasible,
+    /// A time, node or memory limit ended the run first.
+    #[strum(serialize = "limit")]
+    Limit,
+    /// A baseline ended with tasks it could not complete (the reason names
+    /// them); nothing more could happen.
+    #[strum(serialize = "incomplete")]
+    Incomplete,
+}
+
+fn unknown_status(s: &str) -> UnknownName {
+    unknown::<Status>("status", s)
+}
+
+impl Status {
+    /// The name in files.
+    pub fn name(self) -> &'static str {
+        self.into()
+    }
+}
+
+serde_by_name!(Status);
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct TaskPlan {

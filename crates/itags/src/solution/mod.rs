@@ -4,5 +4,5 @@
 pub mod file;
 pub mod verify;
 
-pub use file::{Leg, RobotPlan, SolutionFile, TaskPlan, SOLUTION_FORMAT};
+pub use file::{Leg, RobotPlan, SolutionFile, Status, TaskPlan, SOLUTION_FORMAT};
 pub use verify::{verify, Rule, Violation};

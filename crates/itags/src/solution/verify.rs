@@ -681,7 +681,7 @@ impl<'a> Verifier<'a> {
                 ),
             );
         }
-        if solution.status != "solved" {
+        if solution.status != crate::solution::Status::Solved {
             let reason = solution
                 .reason
                 .as_ref()

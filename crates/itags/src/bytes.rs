@@ -1,7 +1,7 @@
 //! Byte counts as people write them, for memory limits.
 //!
 //! ```
-//! use itags::allocate::bytes::{bytes_text, parse_bytes};
+//! use itags::solve::{bytes_text, parse_bytes};
 //! assert_eq!(parse_bytes("2GiB"), Ok(2 << 30));
 //! assert_eq!(parse_bytes("1.5 MB"), Ok(1_500_000));
 //! assert_eq!(bytes_text(3 << 20), "3.0 MiB");

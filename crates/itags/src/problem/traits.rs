@@ -1,0 +1,104 @@
+//! Trait arithmetic over coalitions: what a coalition brings, what a task
+//! still lacks, and the trait mismatch error of the paper's Eq. 1,
+//! ||max(Y* - A Q, 0)||_1,1. Every layer that asks "does this coalition
+//! meet this task" asks here, so the tolerance is applied one way.
+//!
+//! ```
+//! use itags::problem::{traits, Allocation, Problem, RobotId, TaskId};
+//! let text = r#"{"format": "itags-problem/1", "name": "p", "traits": ["w"], "map": "open",
+//!   "species": [{"name": "s", "traits": {"w": 2}, "speed": 1, "space": "ground"}],
+//!   "robots": [{"name": "a", "species": "s", "at": [0, 0]}, {"name": "b", "species": "s", "at": [0, 0]}],
+//!   "tasks": [{"name": "t", "requires": {"w": 4}, "duration": 1, "from": [1, 1]}]}"#;
+//! let (p, _) = Problem::parse(text, None).unwrap();
+//! let mut a = Allocation::for_problem(&p);
+//! a.assign(TaskId(0), RobotId(0));
+//! assert_eq!(traits::trait_mismatch(&p, &a), 2.0);
+//! assert_eq!(traits::total_required(&p), 4.0);
+//! a.assign(TaskId(0), RobotId(1));
+//! assert_eq!(traits::trait_mismatch(&p, &a), 0.0);
+//! ```
+
+use super::{Allocation, Problem, RobotId, TaskId, TRAIT_TOLERANCE};
+
+/// How much of `need` is still missing when `have` is given; shortfalls
+/// within the trait tolerance count as met.
+pub fn unmet(need: f64, have: f64) -> f64 {
+    if have >= need * (1.0 - TRAIT_TOLERANCE) {
+        0.0
+    } else {
+        need - have
+    }
+}
+
+/// What `robots` bring of trait `u` together, summed in the order given.
+pub fn brought(problem: &Problem, robots: impl IntoIterator<Item = RobotId>, u: usize) -> f64 {
+    let q = problem.robot_traits();
+    robots.into_iter().map(|r| q.get(r.index(), u)).sum()
+}
+
+/// The shortfall of trait `u` for `task` when `robots` are its coalition.
+pub fn trait_unmet(
+    problem: &Problem,
+    task: TaskId,
+    robots: impl IntoIterator<Item = RobotId>,
+    u: usize,
+) -> f64 {
+    let need = problem.desired_traits().get(task.index(), u);
+    unmet(need, brought(problem, robots, u))
+}
+
+/// One task's row of the mismatch under `alloc`, summed over traits.
+pub fn task_mismatch(problem: &Problem, alloc: &Allocation, task: TaskId) -> f64 {
+    (0..problem.traits().len())
+        .map(|u| trait_unmet(problem, task, alloc.coalition(task), u))
+        .sum()
+}
+
+/// The trait mismatch error ||max(Y* - A Q, 0)||_1,1: 0 exactly when every
+/// task's coalition meets its requirements.
+pub fn trait_mismatch(problem: &Problem, alloc: &Allocation) -> f64 {
+    (0..problem.tasks().len())
+        .map(|t| task_mismatch(problem, alloc, TaskId::from(t)))
+        .sum()
+}
+
+/// ||Y*||_1,1: everything every task requires, the denominator of APR.
+pub fn total_required(problem: &Problem) -> f64 {
+    (0..problem.tasks().len())
+        .flat_map(|t| problem.desired_traits().row(t).iter().copied())
+        .sum()
+}
+
+/// A requirement an allocation leaves unmet.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Shortfall {
+    /// The task's name.
+    pub task: String,
+    /// The trait's name.
+    pub name: String,
+    /// What the task requires of it.
+    pub need: f64,
+    /// What its coalition brings.
+    pub given: f64,
+}
+
+/// Every requirement `alloc` leaves unmet, by task and then trait.
+pub fn shortfalls(problem: &Problem, alloc: &Allocation) -> Vec<Shortfall> {
+    let mut out = Vec::new();
+    for (t, task) in problem.tasks().iter().enumerate() {
+        let t_id = TaskId::from(t);
+        for (u, name) in problem.traits().iter().enumerate() {
+            let need = problem.desired_traits().get(t, u);
+            let given = brought(problem, alloc.coalition(t_id), u);
+            if unmet(need, given) > 0.0 {
+                out.push(Shortfall {
+                    task: task.name.clone(),
+                    name: name.clone(),
+                    need,
+                    given,
+                });
+            }
+        }
+    }
+    out
+}

@@ -1,0 +1,203 @@
+//! Solving a problem, whichever the algorithm: the one entry point above
+//! the allocation search and the baselines, which sit side by side below it
+//! and never see each other.
+//!
+//! ```
+//! use itags::solve::{SolveOptions, Solver};
+//! use itags::problem::Problem;
+//! use itags::solution::Status;
+//! let (problem, _) = Problem::load(std::path::Path::new("../../examples/tiny.json")).unwrap();
+//! let outcome = Solver::new(&problem, SolveOptions::from_problem(&problem)).solve();
+//! assert_eq!(outcome.status, Status::Solved);
+//! assert!(itags::solution::verify(&problem, &outcome.solution).is_empty());
+//! println!("makespan {}", outcome.solution.makespan.unwrap());
+//! ```
+
+use std::time::Duration;
+
+use crate::allocate::{search, SearchOptions};
+pub use crate::allocate::{Progress, SearchStats};
+use crate::baselines::{self, Baseline, BaselineOptions};
+pub use crate::bytes::{bytes_text, parse_bytes};
+pub use crate::problem::{Algorithm, PlannerKind};
+use crate::problem::{Allocation, Problem};
+use crate::schedule::{Schedule, TabuParams};
+use crate::solution::SolutionFile;
+pub use crate::solution::Status;
+
+/// Everything a run depends on. Same options and problem: same result.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SolveOptions {
+    /// ITAGS, ITAGS_S or a baseline.
+    pub algorithm: Algorithm,
+    /// TETAQ = (1 - alpha) APR + alpha NSQ (ITAGS only).
+    pub alpha: f64,
+    /// The motion planner behind every travel and execution time.
+    pub planner: PlannerKind,
+    /// Seeds every random choice (sampling planners).
+    pub seed: u64,
+    /// Wall-time limit.
+    pub time_limit: Option<Duration>,
+    /// Limit on expanded nodes (the searches).
+    pub node_limit: Option<u64>,
+    /// Limit on nodes waiting in the open list (the searches).
+    pub open_limit: Option<u64>,
+    /// Limit on the bytes the search holds; see
+    /// [`SearchOptions::memory_limit`](crate::allocate::SearchOptions::memory_limit).
+    pub memory_limit: Option<u64>,
+    /// The tabu search that orders each schedule (the searches).
+    pub tabu: TabuParams,
+    /// Tabu iterations spent on each node the search expands, so that its
+    /// children start from a good order.
+    pub expand_iterations: usize,
+    /// Seconds per time step of the baselines (CFLA, CFLA2, CCF); travel
+    /// and work are rounded up to whole steps.
+    pub baseline_step: f64,
+}
+
+impl Default for SolveOptions {
+    fn default() -> Self {
+        let s = SearchOptions::default();
+        SolveOptions {
+            algorithm: Algorithm::Itags,
+            alpha: s.alpha,
+            planner: s.planner,
+            seed: s.seed,
+            time_limit: s.time_limit,
+            node_limit: s.node_limit,
+            open_limit: s.open_limit,
+            memory_limit: s.memory_limit,
+            tabu: s.tabu,
+            expand_iterations: s.expand_iterations,
+            baseline_step: 1.0,
+        }
+    }
+}
+
+impl SolveOptions {
+    /// The defaults, overridden by the problem's `solver` options.
+    pub fn from_problem(problem: &Problem) -> SolveOptions {
+        let spec = problem.solver_options();
+        let d = SolveOptions::default();
+        SolveOptions {
+            algorithm: spec.algorithm.unwrap_or(d.algorithm),
+            alpha: spec.alpha.unwrap_or(d.alpha),
+            planner: spec.planner.unwrap_or(d.planner),
+            seed: spec.seed.unwrap_or(d.seed),
+            time_limit: spec.time_limit,
+            node_limit: spec.node_limit,
+            open_limit: spec.open_limit.or(d.open_limit),
+            ..d
+        }
+    }
+
+    fn search(&self) -> SearchOptions {
+        SearchOptions {
+            sequential: self.algorithm == Algorithm::Sequential,
+            alpha: self.alpha,
+            planner: self.planner,
+            seed: self.seed,
+            time_limit: self.time_limit,
+            node_limit: self.node_limit,
+            open_limit: self.open_limit,
+            memory_limit: self.memory_limit,
+            tabu: self.tabu,
+            expand_iterations: self.expand_iterations,
+        }
+    }
+}
+
+/// What a run found.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Outcome {
+    /// How the run ended.
+    pub status: Status,
+    /// Why there is no solution, in words.
+    pub reason: Option<String>,
+    /// The allocation found (a baseline's: what it allocated, even when
+    /// incomplete).
+    pub allocation: Option<Allocation>,
+    /// The schedule, when solved.
+    pub schedule: Option<Schedule>,
+    /// What the run measured.
+    pub stats: SearchStats,
+    /// The `itags-solution/1` document, stats included.
+    pub solution: SolutionFile,
+}
+
+/// The solver of one problem.
+pub struct Solver<'p> {
+    problem: &'p Problem,
+    options: SolveOptions,
+}
+
+impl<'p> Solver<'p> {
+    /// A solver of `problem` with `options`.
+    pub fn new(problem: &'p Problem, options: SolveOptions) -> Solver<'p> {
+        Solver { problem, options }
+    }
+
+    /// Solves the problem.
+    pub fn solve(&self) -> Outcome {
+        self.solve_with(|_| {})
+    }
+
+    /// Solves, calling `progress` about four times a second (the search
+    /// only; baselines report nothing until they end).
+    pub fn solve_with(&self, progress: impl FnMut(&Progress)) -> Outcome {
+        match Baseline::try_from(self.options.algorithm) {
+            Ok(b) => self.baseline(b),
+            Err(_) => {
+                let run = search(self.problem, &self.options.search(), progress);
+                let (allocation, schedule) =
+                    run.found.map_or((None, None), |(a, s)| (Some(a), Some(s)));
+                Outcome {
+                    status: run.status,
+                    reason: run.reason,
+                    allocation,
+                    schedule,
+                    stats: run.stats,
+                    solution: run.solution,
+                }
+            }
+        }
+    }
+
+    fn baseline(&self, baseline: Baseline) -> Outcome {
+        let o = &self.options;
+        let run = baselines::run(
+            self.problem,
+            &BaselineOptions {
+                baseline,
+                planner: o.planner,
+                seed: o.seed,
+                time_limit: o.time_limit,
+                step: o.baseline_step,
+            },
+        );
+        let s = &run.stats;
+        let stats = SearchStats {
+            seconds: s.seconds,
+            allocation_seconds: s.allocation_seconds,
+            motion_seconds: s.motion_seconds,
+            motion_queries: s.motion_queries,
+            motion_cache_hits: s.motion_cache_hits,
+            tasks_allocated: s.tasks_allocated,
+            tasks_completed: s.tasks_completed,
+            ..SearchStats::default()
+        };
+        Outcome {
+            status: run.status,
+            reason: run.reason,
+            allocation: Some(run.allocation),
+            schedule: run.schedule,
+            stats,
+            solution: run.solution,
+        }
+    }
+}
+
+/// Solves `problem` with `options`: `Solver::new(problem, options).solve()`.
+pub fn solve(problem: &Problem, options: SolveOptions) -> Outcome {
+    Solver::new(problem, options).solve()
+}
