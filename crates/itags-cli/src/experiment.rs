@@ -24,7 +24,7 @@ pub fn experiment(
     for c in extra {
         match Config::parse(c) {
             Ok(c) => configs.push(c),
-            Err(e) => return fail(e),
+            Err(e) => return fail(e.to_string()),
         }
     }
     if configs.is_empty() {

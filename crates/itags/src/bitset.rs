@@ -56,13 +56,6 @@ impl BitSet {
     }
 
     /// Members in increasing order.
-    ///
-    /// ```
-    /// let mut s = itags::bitset::BitSet::new(130);
-    /// s.insert(129);
-    /// s.insert(3);
-    /// assert_eq!(s.iter().collect::<Vec<_>>(), vec![3, 129]);
-    /// ```
     pub fn iter(&self) -> impl Iterator<Item = usize> + '_ {
         self.iter_words(0..self.words.len())
     }
@@ -114,5 +107,10 @@ mod tests {
         assert!(!a.contains(6) && !a.contains(1000));
         a.remove(64);
         assert!(!a.contains(64));
+        let mut s = BitSet::new(130);
+        s.insert(129);
+        s.insert(3);
+        assert_eq!(s.iter().collect::<Vec<_>>(), vec![3, 129]);
+        assert_eq!(s.iter_words(2..3).collect::<Vec<_>>(), vec![1]);
     }
 }

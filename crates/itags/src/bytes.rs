@@ -7,6 +7,20 @@
 //! assert_eq!(bytes_text(3 << 20), "3.0 MiB");
 //! ```
 
+/// Why a text is not a byte count (each variant holds the text).
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum ByteSizeError {
+    /// The unit after the number is not one of B, KB, MB, GB, TB, KiB, ...
+    #[error("{0:?} is not a size: unknown unit {1:?} (use B, KB, MB, GB, KiB, MiB, GiB)")]
+    Unit(String, String),
+    /// There is no number before the unit.
+    #[error("{0:?} is not a size: write a number and a unit, e.g. 4GiB")]
+    Number(String),
+    /// The size is below one byte or beyond 2^64.
+    #[error("{0:?}: the size must be at least one byte")]
+    Range(String),
+}
+
 /// A byte count in words: `512 B`, `3.0 MiB`, `2.0 GiB`.
 pub fn bytes_text(n: u64) -> String {
     const UNITS: [&str; 4] = ["KiB", "MiB", "GiB", "TiB"];
@@ -24,7 +38,7 @@ pub fn bytes_text(n: u64) -> String {
 
 /// Parses `1000`, `512B`, `64KiB`, `1.5 MB`, `2GiB`, `1 TiB` (binary units
 /// with `i`, decimal without; case-insensitive).
-pub fn parse_bytes(text: &str) -> Result<u64, String> {
+pub fn parse_bytes(text: &str) -> Result<u64, ByteSizeError> {
     let t = text.trim();
     let split = t
         .find(|c: char| !(c.is_ascii_digit() || c == '.'))
@@ -40,18 +54,14 @@ pub fn parse_bytes(text: &str) -> Result<u64, String> {
         "mib" => 1 << 20,
         "gib" => 1 << 30,
         "tib" => 1 << 40,
-        _ => {
-            return Err(format!(
-                "{text:?} is not a size: unknown unit {unit:?} (use B, KB, MB, GB, KiB, MiB, GiB)"
-            ))
-        }
+        _ => return Err(ByteSizeError::Unit(text.to_string(), unit.to_string())),
     };
     let value: f64 = number
         .parse()
-        .map_err(|_| format!("{text:?} is not a size: write a number and a unit, e.g. 4GiB"))?;
+        .map_err(|_| ByteSizeError::Number(text.to_string()))?;
     let bytes = value * factor as f64;
     if !(bytes >= 1.0 && bytes < u64::MAX as f64) {
-        return Err(format!("{text:?}: the size must be at least one byte"));
+        return Err(ByteSizeError::Range(text.to_string()));
     }
     Ok(bytes.round() as u64)
 }

@@ -22,12 +22,16 @@ use crate::solve::{Algorithm, SolveOptions, Solver, Status};
 /// A named solver configuration.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Config {
+    /// Its name in results files and reports (`itags-a0.5`, `cfla2`).
     pub name: String,
+    /// The algorithm it runs.
     pub algorithm: Algorithm,
+    /// TETAQ's alpha (ITAGS; the others ignore it).
     pub alpha: f64,
 }
 
 impl Config {
+    /// The configuration of `algorithm` with `alpha`, named after both.
     pub fn new(algorithm: Algorithm, alpha: f64) -> Config {
         let name = match algorithm {
             Algorithm::Itags => format!("itags-a{alpha}"),
@@ -41,24 +45,40 @@ impl Config {
     }
 
     /// Parses `itags:0.5`, `sequential`, `cfla`, `cfla2` or `ccf`.
-    pub fn parse(text: &str) -> Result<Config, String> {
+    ///
+    /// ```
+    /// use itags::experiment::{Config, ConfigError};
+    /// assert_eq!(Config::parse("itags:0.25").unwrap().name, "itags-a0.25");
+    /// assert!(matches!(Config::parse("itags:2"), Err(ConfigError::Alpha(_))));
+    /// assert!(matches!(Config::parse("rrt"), Err(ConfigError::Algorithm(_))));
+    /// ```
+    pub fn parse(text: &str) -> Result<Config, ConfigError> {
         let (algo, alpha) = match text.split_once(':') {
             Some((a, x)) => (a, Some(x)),
             None => (text, None),
         };
-        let algorithm: Algorithm = algo.parse().map_err(|e: UnknownName| e.to_string())?;
+        let algorithm: Algorithm = algo.parse()?;
         let alpha = match alpha {
             Some(x) => x
                 .parse::<f64>()
                 .ok()
                 .filter(|a| (0.0..=1.0).contains(a))
-                .ok_or_else(|| {
-                    format!("configuration {text:?}: alpha must be a number in [0, 1]")
-                })?,
+                .ok_or_else(|| ConfigError::Alpha(text.to_string()))?,
             None => 0.5,
         };
         Ok(Config::new(algorithm, alpha))
     }
+}
+
+/// Why a configuration does not parse.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum ConfigError {
+    /// The algorithm before the `:` is unknown.
+    #[error(transparent)]
+    Algorithm(#[from] UnknownName),
+    /// The alpha after the `:` is not a number in [0, 1].
+    #[error("configuration {0:?}: alpha must be a number in [0, 1]")]
+    Alpha(String),
 }
 
 /// The paper's experiments.
@@ -108,29 +128,47 @@ impl Suite {
 /// One run's result: a line of the results file.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Record {
+    /// The problem file's name, without `.json`.
     pub problem: String,
+    /// The configuration's name.
     pub config: String,
+    /// The algorithm the configuration runs.
     pub algorithm: Algorithm,
+    /// TETAQ's alpha.
     pub alpha: f64,
+    /// How the run ended.
     pub status: Status,
+    /// The solution's makespan, seconds (when solved).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub makespan: Option<f64>,
+    /// Why there is no solution, in words.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub reason: Option<String>,
+    /// Robots in the problem.
     pub robots: usize,
+    /// Tasks in the problem.
     pub tasks: usize,
+    /// Wall time of the run.
     pub seconds: f64,
+    /// Of which in the search (or a baseline's algorithm) itself.
     pub allocation_seconds: f64,
+    /// Of which in scheduling.
     pub scheduling_seconds: f64,
+    /// Time inside motion planners.
     pub motion_seconds: f64,
+    /// Search nodes expanded (0 for baselines).
     pub nodes_expanded: u64,
+    /// Search nodes generated.
     pub nodes_generated: u64,
+    /// Search nodes scheduled.
     pub nodes_evaluated: u64,
+    /// Search nodes pruned as infeasible.
     pub nodes_pruned: u64,
     /// Tasks given a coalition, and tasks completed (all or none for ITAGS;
     /// baselines may stop part way).
     #[serde(default)]
     pub tasks_allocated: u64,
+    /// Tasks completed.
     #[serde(default)]
     pub tasks_completed: u64,
 }
@@ -138,6 +176,7 @@ pub struct Record {
 /// Limits every run of an experiment gets.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RunLimits {
+    /// Wall time of each run.
     pub time: Duration,
     /// Open-list nodes.
     pub open: u64,
@@ -368,6 +407,7 @@ pub fn report(records: &[Record], baseline: &str) -> String {
 pub struct Figure {
     /// A file stem: `solved`, `makespan`, ...
     pub name: String,
+    /// The chart as a standalone SVG document.
     pub svg: String,
 }
 

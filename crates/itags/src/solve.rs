@@ -15,10 +15,11 @@
 
 use std::time::Duration;
 
-use crate::allocate::{search, SearchOptions};
+use crate::allocate::{search, search_with, SearchOptions};
 pub use crate::allocate::{Progress, SearchStats};
 use crate::baselines::{self, Baseline, BaselineOptions};
-pub use crate::bytes::{bytes_text, parse_bytes};
+pub use crate::bytes::{bytes_text, parse_bytes, ByteSizeError};
+use crate::motion::Motion;
 pub use crate::problem::{Algorithm, PlannerKind};
 use crate::problem::{Allocation, Problem};
 use crate::schedule::{Schedule, TabuParams};
@@ -129,12 +130,26 @@ pub struct Outcome {
 pub struct Solver<'p> {
     problem: &'p Problem,
     options: SolveOptions,
+    motion: Option<&'p Motion>,
 }
 
 impl<'p> Solver<'p> {
     /// A solver of `problem` with `options`.
     pub fn new(problem: &'p Problem, options: SolveOptions) -> Solver<'p> {
-        Solver { problem, options }
+        Solver {
+            problem,
+            options,
+            motion: None,
+        }
+    }
+
+    /// Plans every motion with `motion` (built with a planner of the
+    /// caller's own, see [`Motion::with_planner`], or shared between runs)
+    /// instead of one built from `options.planner`, which is then only
+    /// recorded in the stats.
+    pub fn with_motion(mut self, motion: &'p Motion) -> Solver<'p> {
+        self.motion = Some(motion);
+        self
     }
 
     /// Solves the problem.
@@ -148,7 +163,11 @@ impl<'p> Solver<'p> {
         match Baseline::try_from(self.options.algorithm) {
             Ok(b) => self.baseline(b),
             Err(_) => {
-                let run = search(self.problem, &self.options.search(), progress);
+                let options = self.options.search();
+                let run = match self.motion {
+                    Some(m) => search_with(self.problem, m, &options, progress),
+                    None => search(self.problem, &options, progress),
+                };
                 let (allocation, schedule) =
                     run.found.map_or((None, None), |(a, s)| (Some(a), Some(s)));
                 Outcome {
@@ -165,16 +184,17 @@ impl<'p> Solver<'p> {
 
     fn baseline(&self, baseline: Baseline) -> Outcome {
         let o = &self.options;
-        let run = baselines::run(
-            self.problem,
-            &BaselineOptions {
-                baseline,
-                planner: o.planner,
-                seed: o.seed,
-                time_limit: o.time_limit,
-                step: o.baseline_step,
-            },
-        );
+        let options = BaselineOptions {
+            baseline,
+            planner: o.planner,
+            seed: o.seed,
+            time_limit: o.time_limit,
+            step: o.baseline_step,
+        };
+        let run = match self.motion {
+            Some(m) => baselines::run_with(self.problem, m, &options),
+            None => baselines::run(self.problem, &options),
+        };
         let s = &run.stats;
         let stats = SearchStats {
             seconds: s.seconds,

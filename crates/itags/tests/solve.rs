@@ -301,3 +301,85 @@ fn same_result_whatever_the_number_of_threads() {
     assert_eq!(one, run(3));
     assert!(one.contains("\"status\": \"solved\""));
 }
+
+/// A planner of the user's own: on an open map, every move goes by a
+/// waypoint 3 m to the left of the segment's midpoint (a "detour"), so each
+/// leg of length d takes 2 * sqrt((d/2)^2 + 9) instead of d.
+struct Detour {
+    calls: std::sync::Arc<std::sync::atomic::AtomicUsize>,
+}
+
+impl itags::SpacePlanner for Detour {
+    fn plan(
+        &self,
+        from: itags::geometry::Point,
+        to: itags::geometry::Point,
+    ) -> Result<Vec<itags::geometry::Point>, itags::MotionError> {
+        self.calls
+            .fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        if from == to {
+            return Ok(vec![from]);
+        }
+        let (dx, dy) = (to.x - from.x, to.y - from.y);
+        let d = (dx * dx + dy * dy).sqrt();
+        let mid = itags::geometry::Point::new(
+            (from.x + to.x) / 2.0 - 3.0 * dy / d,
+            (from.y + to.y) / 2.0 + 3.0 * dx / d,
+        );
+        Ok(vec![from, mid, to])
+    }
+}
+
+#[test]
+fn a_planner_of_the_users_own_plugs_into_motion_and_the_solver() {
+    use itags::motion::Motion;
+    // One robot at the origin, one task 8 m east taking 10 s, speed 1.
+    let p = parse(serde_json::json!({
+        "format": "itags-problem/1", "name": "detour", "traits": ["t"], "map": "open",
+        "species": [{"name": "s", "traits": {"t": 1}, "speed": 1, "space": "ground"}],
+        "robots": [{"name": "r", "species": "s", "at": [0, 0]}],
+        "tasks": [{"name": "a", "requires": {"t": 1}, "duration": 10, "from": [8, 0]}],
+    }));
+    let calls = std::sync::Arc::new(std::sync::atomic::AtomicUsize::new(0));
+    let motion = Motion::with_planner(&p, 0, |_space, _seed, _area| {
+        Box::new(Detour {
+            calls: calls.clone(),
+        })
+    });
+    let (start, site) = (p.robots()[0].at.point, p.tasks()[0].from.point);
+    // By hand: 2 * sqrt(4^2 + 3^2) = 10 instead of the straight 8.
+    let length = motion
+        .length(itags::problem::SpeciesId(0), start, site)
+        .unwrap();
+    assert!((length - 10.0).abs() < 1e-12, "{length}");
+    let before = calls.load(std::sync::atomic::Ordering::Relaxed);
+    motion
+        .length(itags::problem::SpeciesId(0), site, start)
+        .unwrap();
+    assert_eq!(
+        calls.load(std::sync::atomic::Ordering::Relaxed),
+        before,
+        "memoised"
+    );
+
+    for algorithm in [Algorithm::Itags, Algorithm::Sequential, Algorithm::Cfla2] {
+        let options = SolveOptions {
+            algorithm,
+            ..SolveOptions::default()
+        };
+        let outcome = Solver::new(&p, options).with_motion(&motion).solve();
+        assert_eq!(outcome.status, Status::Solved, "{algorithm}");
+        // 10 s of detour, then 10 s of work (baselines in whole 1 s steps).
+        assert_eq!(outcome.solution.makespan, Some(20.0), "{algorithm}");
+        let plan = &outcome.solution.robots.as_ref().unwrap()[0].legs[0];
+        assert_eq!(plan.path.len(), 3, "{algorithm}: the detour's waypoint");
+        assert!(verify(&p, &outcome.solution).is_empty(), "{algorithm}");
+    }
+    // The built-in straight planner takes the straight 8 m.
+    let straight = SolveOptions {
+        planner: PlannerKind::Straight,
+        ..SolveOptions::default()
+    };
+    let outcome = Solver::new(&p, straight).solve();
+    assert_eq!(outcome.solution.makespan, Some(18.0));
+}

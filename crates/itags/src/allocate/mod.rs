@@ -17,10 +17,11 @@
 pub mod heuristics;
 mod search;
 
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use serde::{Serialize, Serializer};
 
+use crate::motion::Motion;
 use crate::problem::{Allocation, PlannerKind, Problem};
 use crate::schedule::{Schedule, TabuParams};
 use crate::solution::{SolutionFile, Status};
@@ -170,5 +171,19 @@ pub fn search(
     options: &SearchOptions,
     progress: impl FnMut(&Progress),
 ) -> SearchOutcome {
-    search::run(problem, options, progress)
+    let clock = Instant::now();
+    let motion = Motion::new(problem, options.planner, options.seed);
+    search::run(problem, &motion, options, clock, progress)
+}
+
+/// [`search`] with a motion layer of the caller's (a planner of their own,
+/// see [`Motion::with_planner`], or one shared between runs);
+/// `options.planner` and `options.seed` are then only recorded in the stats.
+pub fn search_with(
+    problem: &Problem,
+    motion: &Motion,
+    options: &SearchOptions,
+    progress: impl FnMut(&Progress),
+) -> SearchOutcome {
+    search::run(problem, motion, options, Instant::now(), progress)
 }

@@ -132,16 +132,16 @@ fn timed<T>(total: &mut f64, f: impl FnOnce() -> T) -> T {
 
 pub(super) fn run(
     problem: &Problem,
+    motion: &Motion,
     options: &SearchOptions,
+    clock: Instant,
     progress: impl FnMut(&Progress),
 ) -> SearchOutcome {
-    let clock = Instant::now();
-    let motion = Motion::new(problem, options.planner, options.seed);
-    let scheduler = Scheduler::new(problem, &motion, options.tabu);
+    let scheduler = Scheduler::new(problem, motion, options.tabu);
     let search = Search {
         problem,
         options,
-        motion: &motion,
+        motion,
         stats: SearchStats {
             makespan_best: scheduler.best_makespan(),
             makespan_worst: scheduler.worst_makespan(),

@@ -104,9 +104,9 @@
 //! }
 //! ```
 
-pub mod ccf;
-pub mod cfla;
-pub mod preprocess;
+mod ccf;
+mod cfla;
+mod preprocess;
 mod timeline;
 
 use std::time::{Duration, Instant};
@@ -165,14 +165,18 @@ impl TryFrom<Algorithm> for Baseline {
     }
 }
 
+/// What a baseline run depends on.
 #[derive(Clone, Debug, PartialEq)]
 pub struct BaselineOptions {
+    /// Which baseline.
     pub baseline: Baseline,
+    /// The motion planner behind the complete graph's travel times.
     pub planner: PlannerKind,
     /// Seeds sampling planners.
     pub seed: u64,
     /// Seconds per time step (positive).
     pub step: f64,
+    /// Wall-time limit; the run then ends with status `limit`.
     pub time_limit: Option<Duration>,
 }
 
@@ -214,6 +218,7 @@ pub struct BaselineStats {
     pub share_completed: f64,
     /// Time steps simulated: the run ended at `steps * step` seconds.
     pub steps: u64,
+    /// Wall time of the whole run.
     pub seconds: f64,
     /// The complete graph, motion planning included.
     pub preprocessing_seconds: f64,
@@ -221,7 +226,9 @@ pub struct BaselineStats {
     pub allocation_seconds: f64,
     /// Time inside motion planners.
     pub motion_seconds: f64,
+    /// Motion queries asked.
     pub motion_queries: u64,
+    /// Motion queries the memo answered.
     pub motion_cache_hits: u64,
 }
 
@@ -229,19 +236,26 @@ pub struct BaselineStats {
 /// whether it was complete when the run ended.
 #[derive(Clone, Debug, PartialEq)]
 pub struct TaskTrace {
+    /// When work on it started (None: never).
     pub start: Option<f64>,
     /// When its workload is (or would be) done.
     pub end: Option<f64>,
+    /// Whether its workload was done when the run ended.
     pub completed: bool,
+    /// The robots that worked on it.
     pub coalition: Vec<RobotId>,
 }
 
 /// One move of a robot between two of the problem's points.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Trip {
+    /// Where the robot set out from.
     pub from: PointId,
+    /// Where it went.
     pub to: PointId,
+    /// When it set out, seconds.
     pub depart: f64,
+    /// When it arrived, seconds.
     pub arrive: f64,
     /// The task it was sent to.
     pub task: TaskId,
@@ -254,13 +268,16 @@ pub struct Trip {
 /// What happened in a run, complete or not: per task and per robot.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Trace {
+    /// Per task, in problem order.
     pub tasks: Vec<TaskTrace>,
     /// Per robot, its trips in order.
     pub trips: Vec<Vec<Trip>>,
 }
 
+/// What a baseline run found.
 #[derive(Clone, Debug, PartialEq)]
 pub struct BaselineRun {
+    /// Solved (every task complete), incomplete, or stopped by the time limit.
     pub status: Status,
     /// Why the run is not complete, in words, task by task.
     pub reason: Option<String>,
@@ -272,7 +289,9 @@ pub struct BaselineRun {
     /// `solved` when complete, else `incomplete` or `limit` without plans;
     /// the stats in both cases.
     pub solution: SolutionFile,
+    /// What the run measured.
     pub stats: BaselineStats,
+    /// What happened, task by task and robot by robot.
     pub trace: Trace,
 }
 
@@ -337,10 +356,26 @@ pub(crate) fn waits_for(tl: &Timeline, t: usize, k: u64) -> Option<String> {
 /// Runs one baseline on a problem.
 pub fn run(problem: &Problem, options: &BaselineOptions) -> BaselineRun {
     let clock = Instant::now();
+    let motion = Motion::new(problem, options.planner, options.seed);
+    run_from(problem, &motion, options, clock)
+}
+
+/// [`run`] with a motion layer of the caller's (a planner of their own, or
+/// one shared between runs); `options.planner` and `options.seed` are then
+/// only recorded in the stats.
+pub fn run_with(problem: &Problem, motion: &Motion, options: &BaselineOptions) -> BaselineRun {
+    run_from(problem, motion, options, Instant::now())
+}
+
+fn run_from(
+    problem: &Problem,
+    motion: &Motion,
+    options: &BaselineOptions,
+    clock: Instant,
+) -> BaselineRun {
     let limit = Clock {
         deadline: options.time_limit.and_then(|d| clock.checked_add(d)),
     };
-    let motion = Motion::new(problem, options.planner, options.seed);
     let mut stats = BaselineStats {
         tasks: problem.tasks().len() as u64,
         ..BaselineStats::default()
@@ -351,14 +386,14 @@ pub fn run(problem: &Problem, options: &BaselineOptions) -> BaselineRun {
             options.step
         );
         let run = unstarted(problem, Status::Incomplete, why, stats);
-        return with_motion(run, &motion, clock, options);
+        return with_motion(run, motion, clock, options);
     }
-    let graph = Graph::build(problem, &motion, options.step, limit.deadline);
+    let graph = Graph::build(problem, motion, options.step, limit.deadline);
     stats.preprocessing_seconds = clock.elapsed().as_secs_f64();
     let Some(graph) = graph else {
         let why = "the time limit passed while building the complete graph".to_string();
         let run = unstarted(problem, Status::Limit, why, stats);
-        return with_motion(run, &motion, clock, options);
+        return with_motion(run, motion, clock, options);
     };
     let algorithm = Instant::now();
     let sim = match options.baseline {
@@ -367,8 +402,8 @@ pub fn run(problem: &Problem, options: &BaselineOptions) -> BaselineRun {
         Baseline::Ccf => ccf::run(&graph, &limit),
     };
     stats.allocation_seconds = algorithm.elapsed().as_secs_f64();
-    let run = conclude(problem, &motion, sim, stats);
-    with_motion(run, &motion, clock, options)
+    let run = conclude(problem, motion, sim, stats);
+    with_motion(run, motion, clock, options)
 }
 
 /// The run's result from the end of its simulation.

@@ -52,6 +52,7 @@ macro_rules! id_type {
         pub struct $name(pub u32);
 
         impl $name {
+            /// The id as an index into the problem's list.
             pub fn index(self) -> usize {
                 self.0 as usize
             }
@@ -73,10 +74,23 @@ id_type!(
     /// A named space (`ground`, `air`, ...) that decides which obstacles apply.
     SpaceId
 );
-id_type!(SpeciesId);
-id_type!(RobotId);
-id_type!(TaskId);
-id_type!(PlaceId);
+id_type!(
+    /// A species (`species[]`): robots of one kind share traits, speed,
+    /// radius and space.
+    SpeciesId
+);
+id_type!(
+    /// A robot (`robots[]`): a row of Q.
+    RobotId
+);
+id_type!(
+    /// A task (`tasks[]`): a row of Y*.
+    TaskId
+);
+id_type!(
+    /// A named place (`places`), or one a map file's scenario defines.
+    PlaceId
+);
 id_type!(
     /// One of the distinct points any motion query can need (robot starts,
     /// task configurations, places), numbered up front.
@@ -92,6 +106,7 @@ pub struct TraitMatrix {
 }
 
 impl TraitMatrix {
+    /// A `rows` x `cols` matrix of zeros.
     pub fn new(rows: usize, cols: usize) -> TraitMatrix {
         TraitMatrix {
             cols,
@@ -99,18 +114,22 @@ impl TraitMatrix {
         }
     }
 
+    /// The number of rows (robots or tasks).
     pub fn rows(&self) -> usize {
         self.data.len().checked_div(self.cols).unwrap_or(0)
     }
 
+    /// The number of columns (traits).
     pub fn cols(&self) -> usize {
         self.cols
     }
 
+    /// Row `r`: one value per trait.
     pub fn row(&self, r: usize) -> &[f64] {
         &self.data[r * self.cols..(r + 1) * self.cols]
     }
 
+    /// The value of trait `c` in row `r`.
     pub fn get(&self, r: usize, c: usize) -> f64 {
         self.data[r * self.cols + c]
     }
@@ -120,13 +139,19 @@ impl TraitMatrix {
     }
 }
 
+/// A kind of robot (`species[]`): what each of its robots brings and how it
+/// moves.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Species {
+    /// Its name, unique among species.
     pub name: String,
     /// One value per trait column.
     pub traits: Vec<f64>,
+    /// Travel speed, map units per second (positive).
     pub speed: f64,
+    /// Radius of the disc the robot occupies, map units (0: a point).
     pub radius: f64,
+    /// The space it moves in, which decides the obstacles that block it.
     pub space: SpaceId,
 }
 
@@ -134,25 +159,36 @@ pub struct Species {
 /// writing the problem back keeps the name).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Site {
+    /// Where it is.
     pub point: PointId,
+    /// The place the file named, if it named one.
     pub place: Option<PlaceId>,
 }
 
+/// One robot of the team (`robots[]`).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Robot {
+    /// Its name, unique among robots.
     pub name: String,
+    /// Its species: traits, speed, radius, space.
     pub species: SpeciesId,
+    /// Where it starts.
     pub at: Site,
 }
 
+/// A task (`tasks[]`): the traits its coalition must bring, how long it
+/// takes, and where it starts and ends.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Task {
+    /// Its name, unique among tasks.
     pub name: String,
     /// One value per trait column; all zero for a milestone.
     pub requires: Vec<f64>,
     /// The static duration, in seconds.
     pub duration: f64,
+    /// Where the coalition gathers to start it.
     pub from: Site,
+    /// Where it ends (the coalition moves from `from` to `to` while working).
     pub to: Site,
     /// Whether the file gave `to` (it defaults to `from`).
     pub to_given: bool,
@@ -165,41 +201,59 @@ impl Task {
     }
 }
 
+/// A named point (`places`): depot, hospital, ...
 #[derive(Clone, Debug, PartialEq)]
 pub struct Place {
+    /// Its name, unique among places.
     pub name: String,
+    /// Where it is.
     pub point: PointId,
     /// Defined by the map file's scenario rather than the problem file.
     pub from_map: bool,
 }
 
+/// A polygon that robots of some spaces cannot enter (`map.obstacles[]`).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Obstacle {
+    /// Its name, for messages (optional).
     pub name: Option<String>,
+    /// A simple polygon, as a ring of corners.
     pub polygon: Vec<Point>,
+    /// The spaces it blocks (a building blocks `ground` but not `air`).
     pub blocks: Vec<SpaceId>,
 }
 
+/// A polygon robots of some spaces must stay inside (`map.regions[]`):
+/// roads, say. A space with regions is confined to their union.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Region {
+    /// Its name, for messages (optional).
     pub name: Option<String>,
+    /// A simple polygon, as a ring of corners.
     pub polygon: Vec<Point>,
+    /// The spaces it confines.
     pub spaces: Vec<SpaceId>,
 }
 
 /// Bounds, obstacles and regions given in the problem file.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PolygonMap {
+    /// The box every robot stays inside.
     pub bounds: Rect,
+    /// Polygons that block some spaces.
     pub obstacles: Vec<Obstacle>,
+    /// Polygons that confine some spaces.
     pub regions: Vec<Region>,
 }
 
 /// Why a disc cannot stand at a point.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Blocked {
+    /// The disc leaves the map's bounds.
     OutsideBounds,
+    /// The disc overlaps this obstacle (an index into `obstacles`).
     Obstacle(usize),
+    /// The centre lies outside every region of the space.
     OutsideRegions,
 }
 
@@ -235,12 +289,15 @@ impl PolygonMap {
 /// The supported formats of external map files.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum MapFileFormat {
+    /// A RoboCup Rescue simulation map (GML), with its scenario beside it.
     RobocupGml,
 }
 
 impl MapFileFormat {
+    /// Every format's name, as `map.format` takes it.
     pub const NAMES: &'static [&'static str] = &["robocup-gml"];
 
+    /// The name in files (`map.format`).
     pub fn name(self) -> &'static str {
         match self {
             MapFileFormat::RobocupGml => "robocup-gml",
@@ -248,10 +305,12 @@ impl MapFileFormat {
     }
 }
 
+/// The map robots move on (`map`).
 #[derive(Clone, Debug, PartialEq)]
 pub enum Map {
     /// No obstacles: every straight line is a path.
     Open,
+    /// Bounds, obstacles and regions written in the problem file.
     Polygons(PolygonMap),
     /// A map in another file, loaded by the motion layer.
     File {
@@ -259,6 +318,7 @@ pub enum Map {
         file: String,
         /// Resolved against the problem file's folder.
         path: PathBuf,
+        /// What kind of file it is.
         format: MapFileFormat,
         /// As written (default 1).
         scale: Option<f64>,
@@ -325,10 +385,12 @@ impl Problem {
         to_pretty_json(&self.to_file())
     }
 
+    /// The problem's name (`name`).
     pub fn name(&self) -> &str {
         &self.name
     }
 
+    /// What the problem is about, if the file says (`description`).
     pub fn description(&self) -> Option<&str> {
         self.description.as_deref()
     }
@@ -338,22 +400,27 @@ impl Problem {
         &self.traits
     }
 
+    /// Space names (`ground`, `air`, ...), indexed by [`SpaceId`].
     pub fn spaces(&self) -> &[String] {
         &self.spaces
     }
 
+    /// The species, indexed by [`SpeciesId`].
     pub fn species(&self) -> &[Species] {
         &self.species
     }
 
+    /// The robots, indexed by [`RobotId`].
     pub fn robots(&self) -> &[Robot] {
         &self.robots
     }
 
+    /// The tasks, indexed by [`TaskId`].
     pub fn tasks(&self) -> &[Task] {
         &self.tasks
     }
 
+    /// The named places, the map scenario's included, indexed by [`PlaceId`].
     pub fn places(&self) -> &[Place] {
         &self.places
     }
@@ -363,10 +430,12 @@ impl Problem {
         &self.points
     }
 
+    /// The coordinates of a point.
     pub fn point(&self, id: PointId) -> Point {
         self.points[id.index()]
     }
 
+    /// The map robots move on.
     pub fn map(&self) -> &Map {
         &self.map
     }
@@ -407,10 +476,12 @@ impl Problem {
         SolverDefaults::from_spec(&self.solver)
     }
 
+    /// The species of robot `r`.
     pub fn robot_species(&self, r: RobotId) -> &Species {
         &self.species[self.robots[r.index()].species.index()]
     }
 
+    /// The task of that name, if there is one.
     pub fn task_by_name(&self, name: &str) -> Option<TaskId> {
         self.tasks
             .iter()
@@ -418,6 +489,7 @@ impl Problem {
             .map(TaskId::from)
     }
 
+    /// The robot of that name, if there is one.
     pub fn robot_by_name(&self, name: &str) -> Option<RobotId> {
         self.robots
             .iter()

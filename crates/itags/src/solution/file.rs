@@ -11,8 +11,10 @@ use crate::names::{serde_by_name, unknown, UnknownName};
 /// The format tag this build reads and writes.
 pub const SOLUTION_FORMAT: &str = "itags-solution/1";
 
+/// An `itags-solution/1` document: the allocation, the schedule and the paths of a solution, or why there is none, and the run's stats.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SolutionFile {
+    /// Always [`SOLUTION_FORMAT`].
     pub format: String,
     /// The problem's name.
     pub problem: String,
@@ -21,15 +23,19 @@ pub struct SolutionFile {
     /// Why there is no solution, in words (absent when solved).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub reason: Option<String>,
+    /// When the last task ends, seconds (when solved).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub makespan: Option<f64>,
     /// Task name to the names of its coalition's robots.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub allocation: Option<BTreeMap<String, Vec<String>>>,
+    /// Every task, in the schedule's order (when solved).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub tasks: Option<Vec<TaskPlan>>,
+    /// Every robot, in problem order (when solved).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub robots: Option<Vec<RobotPlan>>,
+    /// The options the run used and what it measured; the keys depend on the algorithm (FORMAT.md).
     #[serde(default)]
     pub stats: serde_json::Map<String, serde_json::Value>,
 }
@@ -104,27 +110,38 @@ impl Status {
 
 serde_by_name!(Status);
 
+/// One task of a solution: its coalition, its interval and each member's execution path.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct TaskPlan {
+    /// The task's name.
     pub name: String,
+    /// The names of the robots that do it.
     pub coalition: Vec<String>,
+    /// When every member is there and work starts, seconds.
     pub start: f64,
+    /// When it ends: start + duration + the slowest member's path, seconds.
     pub end: f64,
     /// Each member's execution path, from the task's `from` to its `to`.
     pub paths: BTreeMap<String, Vec<Point>>,
 }
 
+/// One robot of a solution: its travels between its tasks.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RobotPlan {
+    /// The robot's name.
     pub name: String,
     /// The robot's travels in order, one before each of its tasks.
     pub legs: Vec<Leg>,
 }
 
+/// One travel of a robot, to the start of one of its tasks.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Leg {
+    /// The task it travels to.
     pub to_task: String,
+    /// When it leaves, seconds: when its previous task ends, or 0.
     pub depart: f64,
+    /// When it arrives: depart + path length / speed, seconds.
     pub arrive: f64,
     /// From where the robot was (its `at`, or the previous task's `to`) to
     /// the task's `from`.
