@@ -20,16 +20,26 @@
 //! [`Scheduler::schedule_child`] is the incremental entry point of the
 //! allocation search: the parent's order, the new task placed at the best
 //! position in the robot's sequence, then a short tabu pass.
+//!
+//! Files: `instance.rs` (an allocation's `Instance`: execution times and
+//! travel tables), `pass.rs` (the forward pass and critical path), `tabu.rs`
+//! (list scheduling, moves, tabu search, the exhaustive reference).
 
 mod allocation;
+mod instance;
+mod pass;
 pub mod solution;
+mod tabu;
 
 pub use allocation::Allocation;
+// Public only for the integration tests (tests/schedule.rs), not API.
+#[doc(hidden)]
+pub use tabu::optimal_makespan;
 
-use std::collections::BTreeMap;
+use instance::Instance;
 
 use crate::motion::{Motion, MotionError};
-use crate::problem::{Map, PointId, Problem, RobotId, SpeciesId, TaskId};
+use crate::problem::{Map, Problem, RobotId, TaskId};
 
 /// Parameters of the tabu search.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -64,11 +74,13 @@ pub enum ScheduleError {
     /// A robot cannot make a move its tasks need.
     #[error("robot \"{robot}\" cannot go from {from} to {to}: {error}")]
     Motion {
+        /// The robot's name.
         robot: String,
         /// Where the move starts, in words (`its start`, `the end of task "x"`).
         from: String,
         /// Where it should end, in words.
         to: String,
+        /// Why the motion layer has no path.
         error: MotionError,
     },
 }
@@ -77,20 +89,14 @@ pub enum ScheduleError {
 /// earliest start and end of every task under it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Schedule {
+    /// Every task once, a linear extension of the precedence.
     pub order: Vec<TaskId>,
+    /// Earliest start of each task, by task index.
     pub start: Vec<f64>,
+    /// Earliest end of each task, by task index.
     pub end: Vec<f64>,
+    /// The latest end (0 with no tasks).
     pub makespan: f64,
-}
-
-/// What fixed a task's start, for the critical path.
-#[derive(Clone, Copy, Debug, PartialEq)]
-enum Bound {
-    Zero,
-    Precedence(usize),
-    Mutex(usize),
-    /// The robot's previous task (None: its start position).
-    Robot(usize, Option<usize>),
 }
 
 /// The scheduler of one problem: shares the motion layer, keeps no state
@@ -103,31 +109,8 @@ pub struct Scheduler<'a> {
     mutex: Vec<Vec<usize>>,
 }
 
-/// An allocation ready to evaluate: members, execution times, and the motion
-/// queries every order needs.
-struct Instance<'s, 'a> {
-    s: &'s Scheduler<'a>,
-    members: Vec<Vec<usize>>,
-    /// Static duration plus the slowest member's path from `from` to `to`.
-    exec: Vec<f64>,
-    /// Per robot, the slot of each task: 0 for none, i + 1 for its i-th task.
-    slot: Vec<Vec<u32>>,
-    /// Per robot, how many tasks it has.
-    count: Vec<usize>,
-    /// Per robot with k tasks, a (k + 1) x k table of travel times: from
-    /// its start (row 0) or the `to` of its task i (row i + 1) to the `from`
-    /// of its task j; NaN where the motion layer found no path.
-    legs: Vec<Vec<f64>>,
-}
-
-struct Pass {
-    start: Vec<f64>,
-    end: Vec<f64>,
-    bound: Vec<Bound>,
-    makespan: f64,
-}
-
 impl<'a> Scheduler<'a> {
+    /// The scheduler of `problem` over `motion`, searching with `params`.
     pub fn new(problem: &'a Problem, motion: &'a Motion, params: TabuParams) -> Scheduler<'a> {
         let mut mutex = vec![Vec::new(); problem.tasks().len()];
         for &(a, b) in problem.mutex() {
@@ -142,93 +125,9 @@ impl<'a> Scheduler<'a> {
         }
     }
 
+    /// The problem this scheduler serves.
     pub fn problem(&self) -> &Problem {
         self.problem
-    }
-
-    fn species(&self, r: usize) -> (SpeciesId, f64) {
-        let robot = &self.problem.robots()[r];
-        (
-            robot.species,
-            self.problem.species()[robot.species.index()].speed,
-        )
-    }
-
-    /// Travel time of robot `r` between two points.
-    fn travel(&self, r: usize, a: PointId, b: PointId) -> Result<f64, MotionError> {
-        let (species, speed) = self.species(r);
-        Ok(self.motion.length(species, a, b)? / speed)
-    }
-
-    /// The execution time of task `t` for robot `r` alone: the duration
-    /// plus its path from `from` to `to`.
-    fn exec_time(&self, r: usize, t: usize) -> Result<f64, ScheduleError> {
-        let task = &self.problem.tasks()[t];
-        let time = self
-            .travel(r, task.from.point, task.to.point)
-            .map_err(|error| ScheduleError::Motion {
-                robot: self.problem.robots()[r].name.clone(),
-                from: format!("the start of task \"{}\"", task.name),
-                to: format!("its end at {}", self.problem.point(task.to.point)),
-                error,
-            })?;
-        Ok(task.duration + time)
-    }
-
-    /// Robot `r`'s travel table over its tasks `own` (see [`Instance`]).
-    fn legs_of(&self, r: usize, own: &[usize]) -> Vec<f64> {
-        let tasks = self.problem.tasks();
-        let at = self.problem.robots()[r].at.point;
-        let mut table = Vec::with_capacity((own.len() + 1) * own.len());
-        for from in std::iter::once(at).chain(own.iter().map(|&x| tasks[x].to.point)) {
-            for &t in own {
-                table.push(
-                    self.travel(r, from, tasks[t].from.point)
-                        .unwrap_or(f64::NAN),
-                );
-            }
-        }
-        table
-    }
-
-    fn instance(&self, alloc: &Allocation) -> Result<Instance<'_, 'a>, ScheduleError> {
-        let tasks = self.problem.tasks();
-        let mut members = Vec::with_capacity(tasks.len());
-        let mut exec = Vec::with_capacity(tasks.len());
-        for (t, task) in tasks.iter().enumerate() {
-            let m: Vec<usize> = alloc
-                .coalition(TaskId::from(t))
-                .map(RobotId::index)
-                .collect();
-            let mut e = task.duration;
-            for &r in &m {
-                e = e.max(self.exec_time(r, t)?);
-            }
-            exec.push(e);
-            members.push(m);
-        }
-        let robots = self.problem.robots().len();
-        let mut slot = vec![vec![0u32; tasks.len()]; robots];
-        let mut own: Vec<Vec<usize>> = vec![Vec::new(); robots];
-        for (t, m) in members.iter().enumerate() {
-            for &r in m {
-                own[r].push(t);
-                slot[r][t] = own[r].len() as u32;
-            }
-        }
-        let legs = own
-            .iter()
-            .enumerate()
-            .map(|(r, ts)| self.legs_of(r, ts))
-            .collect();
-        Ok(Instance {
-            s: self,
-            members,
-            exec,
-            slot,
-            count: own.iter().map(Vec::len).collect(),
-            legs,
-        })
     }
 
     /// An allocation made ready for many evaluations: children derived from
@@ -379,343 +278,4 @@ impl Prepared<'_, '_> {
         };
         inst.tabu(order, iterations)
     }
-}
-
-impl<'s, 'a> Instance<'s, 'a> {
-    /// This instance with robot `r` added to task `t`: only the task's
-    /// execution time and the robot's travel table change.
-    fn with_member(&self, t: usize, r: usize) -> Result<Instance<'s, 'a>, ScheduleError> {
-        let mut inst = Instance {
-            s: self.s,
-            members: self.members.clone(),
-            exec: self.exec.clone(),
-            slot: self.slot.clone(),
-            count: self.count.clone(),
-            legs: self.legs.clone(),
-        };
-        if inst.members[t].contains(&r) {
-            return Ok(inst);
-        }
-        inst.exec[t] = inst.exec[t].max(self.s.exec_time(r, t)?);
-        let m = &mut inst.members[t];
-        m.insert(m.partition_point(|&x| x < r), r);
-        // The robot's tasks in task order, renumbered.
-        let own: Vec<usize> = (0..inst.members.len())
-            .filter(|&x| inst.members[x].contains(&r))
-            .collect();
-        for (i, &x) in own.iter().enumerate() {
-            inst.slot[r][x] = i as u32 + 1;
-        }
-        inst.count[r] = own.len();
-        inst.legs[r] = self.s.legs_of(r, &own);
-        Ok(inst)
-    }
-}
-
-impl Instance<'_, '_> {
-    /// Travel time of robot `r` from after `prev` (None: its start) to task
-    /// `t`, or why it cannot go.
-    fn leg(&self, r: usize, prev: Option<usize>, t: usize) -> Result<f64, ScheduleError> {
-        let row = prev.map_or(0, |x| self.slot[r][x] as usize);
-        let time = self.legs[r][row * self.count[r] + self.slot[r][t] as usize - 1];
-        if time.is_nan() {
-            let p = self.s.problem;
-            let from = prev.map_or(p.robots()[r].at.point, |x| p.tasks()[x].to.point);
-            let error = self
-                .s
-                .travel(r, from, p.tasks()[t].from.point)
-                .expect_err("NaN marks a failed motion query");
-            return Err(self.motion_error(r, prev, t, error));
-        }
-        Ok(time)
-    }
-
-    fn motion_error(
-        &self,
-        r: usize,
-        prev: Option<usize>,
-        t: usize,
-        error: MotionError,
-    ) -> ScheduleError {
-        let p = self.s.problem;
-        ScheduleError::Motion {
-            robot: p.robots()[r].name.clone(),
-            from: match prev {
-                None => format!("its start {}", p.point(p.robots()[r].at.point)),
-                Some(x) => format!("the end of task \"{}\"", p.tasks()[x].name),
-            },
-            to: format!("task \"{}\"", p.tasks()[t].name),
-            error,
-        }
-    }
-
-    /// Earliest times under `order` (a linear extension of precedence).
-    fn forward(&self, order: &[usize]) -> Result<Pass, ScheduleError> {
-        Ok(self
-            .forward_within(order, f64::INFINITY)?
-            .expect("no limit"))
-    }
-
-    /// [`Instance::forward`], giving up (None) as soon as some task ends at
-    /// or after `limit`: such an order cannot beat a makespan of `limit`.
-    fn forward_within(&self, order: &[usize], limit: f64) -> Result<Option<Pass>, ScheduleError> {
-        let p = self.s.problem;
-        let n = order.len();
-        let mut pos = vec![0usize; n];
-        for (i, &t) in order.iter().enumerate() {
-            pos[t] = i;
-        }
-        let robots = p.robots().len();
-        let mut free = vec![0.0f64; robots];
-        let mut last: Vec<Option<usize>> = vec![None; robots];
-        let (mut start, mut end) = (vec![0.0f64; n], vec![0.0f64; n]);
-        let mut bound = vec![Bound::Zero; n];
-        for &t in order {
-            let (mut s, mut b) = (0.0f64, Bound::Zero);
-            for &a in p.network().predecessors(t) {
-                if end[a] > s {
-                    (s, b) = (end[a], Bound::Precedence(a));
-                }
-            }
-            for &m in &self.s.mutex[t] {
-                if pos[m] < pos[t] && end[m] > s {
-                    (s, b) = (end[m], Bound::Mutex(m));
-                }
-            }
-            for &r in &self.members[t] {
-                let arrive = free[r] + self.leg(r, last[r], t)?;
-                if arrive > s {
-                    (s, b) = (arrive, Bound::Robot(r, last[r]));
-                }
-            }
-            start[t] = s;
-            end[t] = s + self.exec[t];
-            if end[t] >= limit {
-                return Ok(None);
-            }
-            bound[t] = b;
-            for &r in &self.members[t] {
-                free[r] = end[t];
-                last[r] = Some(t);
-            }
-        }
-        let makespan = end.iter().copied().fold(0.0, f64::max);
-        Ok(Some(Pass {
-            start,
-            end,
-            bound,
-            makespan,
-        }))
-    }
-
-    /// List scheduling: repeatedly the ready task that can start earliest
-    /// (ties: lowest index).
-    fn list_order(&self) -> Result<Vec<usize>, ScheduleError> {
-        let p = self.s.problem;
-        let net = p.network();
-        let tasks = p.tasks();
-        let n = tasks.len();
-        let mut missing: Vec<usize> = (0..n).map(|t| net.predecessors(t).len()).collect();
-        let mut placed = vec![false; n];
-        let mut end = vec![0.0f64; n];
-        let robots = p.robots().len();
-        let mut free = vec![0.0f64; robots];
-        let mut last: Vec<Option<usize>> = vec![None; robots];
-        let mut order = Vec::with_capacity(n);
-        for _ in 0..n {
-            let mut best: Option<(f64, usize)> = None;
-            for t in (0..n).filter(|&t| !placed[t] && missing[t] == 0) {
-                let mut s = net
-                    .predecessors(t)
-                    .iter()
-                    .map(|&a| end[a])
-                    .fold(0.0, f64::max);
-                for &m in &self.s.mutex[t] {
-                    if placed[m] {
-                        s = s.max(end[m]);
-                    }
-                }
-                for &r in &self.members[t] {
-                    s = s.max(free[r] + self.leg(r, last[r], t)?);
-                }
-                if best.is_none_or(|(b, _)| s < b) {
-                    best = Some((s, t));
-                }
-            }
-            let (s, t) = best.expect("a DAG always has a ready task");
-            placed[t] = true;
-            end[t] = s + self.exec[t];
-            for &r in &self.members[t] {
-                free[r] = end[t];
-                last[r] = Some(t);
-            }
-            for &x in net.successors(t) {
-                missing[x] -= 1;
-            }
-            order.push(t);
-        }
-        Ok(order)
-    }
-
-    /// The order with `t` moved to just before `a`, if precedence allows.
-    fn move_before(&self, order: &[usize], t: usize, a: usize) -> Option<Vec<usize>> {
-        let net = self.s.problem.network();
-        let (pt, pa) = (
-            order.iter().position(|&x| x == t)?,
-            order.iter().position(|&x| x == a)?,
-        );
-        if pt < pa {
-            return None; // already before
-        }
-        if order[pa..pt].iter().any(|&x| net.precedes(x, t)) {
-            return None;
-        }
-        let mut o = order.to_vec();
-        o.remove(pt);
-        o.insert(pa, t);
-        Some(o)
-    }
-
-    /// The order with `a` moved to just after `t`, if precedence allows.
-    fn move_after(&self, order: &[usize], a: usize, t: usize) -> Option<Vec<usize>> {
-        let net = self.s.problem.network();
-        let (pa, pt) = (
-            order.iter().position(|&x| x == a)?,
-            order.iter().position(|&x| x == t)?,
-        );
-        if pa > pt {
-            return None; // already after
-        }
-        if order[pa + 1..=pt].iter().any(|&x| net.precedes(a, x)) {
-            return None;
-        }
-        let mut o = order.to_vec();
-        o.remove(pa);
-        o.insert(pt, a);
-        Some(o)
-    }
-
-    /// The disjunctive arcs (earlier task, later task) on the critical path.
-    fn critical_disjunctions(&self, pass: &Pass) -> Vec<(usize, usize)> {
-        let Some(mut t) = (0..pass.end.len())
-            .max_by(|&a, &b| pass.end[a].total_cmp(&pass.end[b]).then(b.cmp(&a)))
-        else {
-            return Vec::new();
-        };
-        let mut arcs = Vec::new();
-        loop {
-            match pass.bound[t] {
-                Bound::Zero | Bound::Robot(_, None) => break,
-                Bound::Precedence(a) => t = a,
-                Bound::Mutex(a) | Bound::Robot(_, Some(a)) => {
-                    arcs.push((a, t));
-                    t = a;
-                }
-            }
-        }
-        arcs
-    }
-
-    /// Tabu search from `order`: each iteration tries, for every disjunctive
-    /// arc a -> t on the critical path, moving t before a and a after t, and
-    /// takes the best move that is not tabu (or beats the best so far).
-    fn tabu(&self, order: Vec<usize>, iterations: usize) -> Result<Schedule, ScheduleError> {
-        let params = self.s.params;
-        let mut current = order;
-        let mut pass = self.forward(&current)?;
-        let mut best = (
-            pass.makespan,
-            current.clone(),
-            pass.start.clone(),
-            pass.end.clone(),
-        );
-        // (x, y) -> iteration until which putting x before y again is tabu.
-        let mut tabu: BTreeMap<(usize, usize), usize> = BTreeMap::new();
-        let mut last_gain = 0;
-        for it in 0..iterations {
-            if it - last_gain > params.patience {
-                break;
-            }
-            // (makespan, order, its pass, the reversed arc)
-            type Move = (f64, Vec<usize>, Pass, (usize, usize));
-            let mut chosen: Option<Move> = None;
-            for (a, t) in self.critical_disjunctions(&pass) {
-                for o in [
-                    self.move_before(&current, t, a),
-                    self.move_after(&current, a, t),
-                ]
-                .into_iter()
-                .flatten()
-                {
-                    let forbidden = tabu.get(&(t, a)).is_some_and(|&until| until > it);
-                    // A tabu move must beat the best (aspiration); any move
-                    // must beat the one chosen so far.
-                    let mut limit = chosen.as_ref().map_or(f64::INFINITY, |c| c.0);
-                    if forbidden {
-                        if !params.aspiration {
-                            continue;
-                        }
-                        limit = limit.min(best.0);
-                    }
-                    if let Some(next) = self.forward_within(&o, limit)? {
-                        chosen = Some((next.makespan, o, next, (a, t)));
-                    }
-                }
-            }
-            let Some((m, o, next, (a, t))) = chosen else {
-                break;
-            };
-            // t now precedes a; putting a back before t is tabu for a while.
-            tabu.insert((a, t), it + 1 + params.tenure);
-            current = o;
-            pass = next;
-            if m < best.0 {
-                best = (m, current.clone(), pass.start.clone(), pass.end.clone());
-                last_gain = it;
-            }
-        }
-        let (makespan, order, start, end) = best;
-        Ok(Schedule {
-            order: order.into_iter().map(TaskId::from).collect(),
-            start,
-            end,
-            makespan,
-        })
-    }
-}
-
-/// Every order (linear extension of precedence) of a small instance, and the
-/// best makespan among them: the optimum the tabu search is tested against.
-/// Exponential: for tests and tiny problems only.
-pub fn optimal_makespan(s: &Scheduler, alloc: &Allocation) -> Result<f64, ScheduleError> {
-    let inst = s.instance(alloc)?;
-    let net = s.problem.network();
-    let n = s.problem.tasks().len();
-    let mut best = f64::INFINITY;
-    let mut order = Vec::with_capacity(n);
-    let mut used = vec![false; n];
-    fn extend(
-        inst: &Instance,
-        net: &crate::problem::TaskNetwork,
-        order: &mut Vec<usize>,
-        used: &mut [bool],
-        best: &mut f64,
-    ) -> Result<(), ScheduleError> {
-        if order.len() == used.len() {
-            *best = best.min(inst.forward(order)?.makespan);
-            return Ok(());
-        }
-        for t in 0..used.len() {
-            if !used[t] && net.predecessors(t).iter().all(|&a| used[a]) {
-                used[t] = true;
-                order.push(t);
-                extend(inst, net, order, used, best)?;
-                order.pop();
-                used[t] = false;
-            }
-        }
-        Ok(())
-    }
-    extend(&inst, net, &mut order, &mut used, &mut best)?;
-    Ok(if n == 0 { 0.0 } else { best })
 }
