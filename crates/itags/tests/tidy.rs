@@ -165,6 +165,105 @@ fn an_import_up_or_sideways_is_a_violation() {
     assert_eq!(violations("newcomer", "").len(), 1);
 }
 
+/// Longest a library source file may be, in lines.
+const MAX_FILE_LINES: usize = 800;
+/// Longest a function may be, in lines, unless a `// Long:` comment above
+/// it says why.
+const MAX_FN_LINES: usize = 100;
+
+/// Functions of a file's library code longer than [`MAX_FN_LINES`] without
+/// a `// Long:` reason: (name, first line, length).
+fn long_functions(text: &str) -> Vec<(String, usize, usize)> {
+    let lines: Vec<&str> = text.lines().collect();
+    let end = lines
+        .iter()
+        .position(|l| l.trim_start().starts_with("#[cfg(test)]"))
+        .unwrap_or(lines.len());
+    let mut out = Vec::new();
+    for i in 0..end {
+        let t = lines[i].trim_start();
+        let Some(rest) = ["pub fn ", "pub(crate) fn ", "pub(super) fn ", "fn "]
+            .iter()
+            .find_map(|p| t.strip_prefix(p))
+        else {
+            continue;
+        };
+        let name: String = rest
+            .chars()
+            .take_while(|c| c.is_alphanumeric() || *c == '_')
+            .collect();
+        // The body: from the first `{` to its match (a `;` first: no body).
+        let (mut depth, mut opened, mut last) = (0i64, false, None);
+        'scan: for (j, line) in lines.iter().enumerate().take(end).skip(i) {
+            let code = line.split("//").next().unwrap_or("");
+            for c in code.chars() {
+                match c {
+                    ';' if !opened => break 'scan,
+                    '{' => (depth, opened) = (depth + 1, true),
+                    '}' => depth -= 1,
+                    _ => {}
+                }
+                if opened && depth == 0 {
+                    last = Some(j);
+                    break 'scan;
+                }
+            }
+        }
+        let Some(last) = last else { continue };
+        let length = last - i + 1;
+        let reasoned = lines[..i]
+            .iter()
+            .rev()
+            .take_while(|l| {
+                let l = l.trim_start();
+                l.starts_with("//") || l.starts_with("#[")
+            })
+            .any(|l| l.trim_start().starts_with("// Long:"));
+        if length > MAX_FN_LINES && !reasoned {
+            out.push((name, i + 1, length));
+        }
+    }
+    out
+}
+
+#[test]
+fn files_and_functions_are_short_enough_to_read() {
+    let mut files = Vec::new();
+    sources(&src(), &mut files);
+    files.sort();
+    let mut errors = Vec::new();
+    for file in &files {
+        let text = std::fs::read_to_string(file).unwrap();
+        let n = text.lines().count();
+        if n > MAX_FILE_LINES {
+            errors.push(format!(
+                "{}: {n} lines; split it along its seams (at most {MAX_FILE_LINES})",
+                file.display()
+            ));
+        }
+        for (name, line, length) in long_functions(&text) {
+            errors.push(format!(
+                "{}:{line}: fn {name} is {length} lines; split it or say why in a `// Long:` comment above it",
+                file.display()
+            ));
+        }
+    }
+    assert!(errors.is_empty(), "{}", errors.join("\n"));
+}
+
+#[test]
+fn long_functions_are_found_and_reasons_accepted() {
+    let body =
+        |name: &str, n: usize| format!("fn {name}() {{\n{}}}\n", "    let x = 1;\n".repeat(n));
+    let text = format!(
+        "{}{}// Long: a table of cases.\n{}fn decl();\n",
+        body("short", 10),
+        body("long", 120),
+        body("reasoned", 120)
+    );
+    assert_eq!(long_functions(&text), [("long".to_string(), 13, 122)]);
+}
+
 #[test]
 fn the_reference_reader_sees_groups_and_paths() {
     let code = "use crate::{problem::{A, B}, motion};\nlet x = crate::schedule::f();";

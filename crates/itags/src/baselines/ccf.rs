@@ -35,7 +35,6 @@ struct Robot {
 }
 
 pub(crate) fn run<'g, 'p>(g: &'g Graph<'p>, clock: &Clock) -> Sim<'g, 'p> {
-    let n_tasks = g.problem.tasks().len();
     let mut robots: Vec<Robot> = g
         .problem
         .robots()
@@ -48,106 +47,133 @@ pub(crate) fn run<'g, 'p>(g: &'g Graph<'p>, clock: &Clock) -> Sim<'g, 'p> {
     let mut tl = Timeline::new(g);
     let mut k = 0u64;
     let stop = loop {
-        let mut changed = false;
-        for robot in robots.iter_mut() {
-            match robot.state {
-                State::InCoalition(t) if tl.complete(t, k) => {
-                    *robot = Robot {
-                        at: g.problem.tasks()[t].to.point,
-                        state: State::Free,
-                    };
-                    changed = true;
-                }
-                State::Joined(t) if tl.complete(t, k) => {
-                    robot.state = State::Free;
-                    changed = true;
-                }
-                _ => {}
-            }
-        }
+        let mut changed = free_finished(&mut tl, &mut robots, k);
         changed |= tl.start_milestones(k);
         if let Some(stop) = clock.stop_at(&tl, k) {
             break stop;
         }
-
-        // Arrivals: at a task that ended meanwhile, a wasted trip.
-        for (r, robot) in robots.iter_mut().enumerate() {
-            if let State::Reaching { task, arrive } = robot.state {
-                if arrive <= k {
-                    robot.state = arrived(&mut tl, r, task, k);
-                    changed = true;
-                }
-            }
-        }
-
-        // Each free robot, in index order, takes the nearest task; a task
-        // takes at most one new robot per step.
-        let mut taken = vec![false; n_tasks];
-        for r in 0..robots.len() {
-            if robots[r].state != State::Free {
-                continue;
-            }
-            let Some((t, steps)) = nearest_task(&tl, &robots, r, k, &taken) else {
-                continue;
-            };
-            taken[t] = true;
-            let from = g.problem.tasks()[t].from.point;
-            tl.hop(r, (robots[r].at, from), (k, k + steps), t);
-            robots[r] = Robot {
-                at: from,
-                state: if steps == 0 {
-                    arrived(&mut tl, r, t, k)
-                } else {
-                    State::Reaching {
-                        task: t,
-                        arrive: k + steps,
-                    }
-                },
-            };
-            changed = true;
-        }
-
-        // Work starts once the robots at a task meet its traits (u > 0) and
-        // no mutex partner is in the way; the coalition and its rate are
-        // then fixed.
-        for t in 0..n_tasks {
-            if tl.tasks[t].is_some() || g.is_milestone(t) {
-                continue;
-            }
-            let workers = working_at(&robots, t);
-            let Some(steps) = g.work_steps(t, &workers) else {
-                continue;
-            };
-            if workers.is_empty() || tl.earliest_start(t, k, steps) != k {
-                continue;
-            }
-            for &r in &workers {
-                robots[r].state = State::InCoalition(t);
-            }
-            tl.join(t, &workers);
-            tl.commit(t, k, steps, workers);
-            changed = true;
-        }
-
+        changed |= arrive(&mut tl, &mut robots, k);
+        changed |= head_for_tasks(&mut tl, &mut robots, k);
+        changed |= start_work(&mut tl, &mut robots, k);
         if changed {
             k += 1;
             continue;
         }
-        // Nothing happened: nothing will until a robot arrives or a task
-        // ends, and if neither is coming, never.
-        let arrival = robots
-            .iter()
-            .filter_map(|r| match r.state {
-                State::Reaching { arrive, .. } => Some(arrive),
-                _ => None,
-            })
-            .min();
-        match tl.next_completion(k).into_iter().chain(arrival).min() {
+        match next_event(&tl, &robots, k) {
             Some(next) => k = next,
             None => break Stop::Stuck,
         }
     };
     finish(tl, &robots, stop, k)
+}
+
+/// Robots of tasks complete at step `k` are free again (coalition members
+/// at the task's `to`); whether any was.
+fn free_finished(tl: &mut Timeline, robots: &mut [Robot], k: u64) -> bool {
+    let mut changed = false;
+    for robot in robots.iter_mut() {
+        match robot.state {
+            State::InCoalition(t) if tl.complete(t, k) => {
+                *robot = Robot {
+                    at: tl.g.problem.tasks()[t].to.point,
+                    state: State::Free,
+                };
+                changed = true;
+            }
+            State::Joined(t) if tl.complete(t, k) => {
+                robot.state = State::Free;
+                changed = true;
+            }
+            _ => {}
+        }
+    }
+    changed
+}
+
+/// Robots due at step `k` arrive (at a task that ended meanwhile: a wasted
+/// trip); whether any did.
+fn arrive(tl: &mut Timeline, robots: &mut [Robot], k: u64) -> bool {
+    let mut changed = false;
+    for (r, robot) in robots.iter_mut().enumerate() {
+        if let State::Reaching { task, arrive } = robot.state {
+            if arrive <= k {
+                robot.state = arrived(tl, r, task, k);
+                changed = true;
+            }
+        }
+    }
+    changed
+}
+
+/// Each free robot, in index order, takes the nearest task; a task takes at
+/// most one new robot per step. Whether any robot set out.
+fn head_for_tasks(tl: &mut Timeline, robots: &mut [Robot], k: u64) -> bool {
+    let mut changed = false;
+    let mut taken = vec![false; tl.g.problem.tasks().len()];
+    for r in 0..robots.len() {
+        if robots[r].state != State::Free {
+            continue;
+        }
+        let Some((t, steps)) = nearest_task(tl, robots, r, k, &taken) else {
+            continue;
+        };
+        taken[t] = true;
+        let from = tl.g.problem.tasks()[t].from.point;
+        tl.hop(r, (robots[r].at, from), (k, k + steps), t);
+        robots[r] = Robot {
+            at: from,
+            state: if steps == 0 {
+                arrived(tl, r, t, k)
+            } else {
+                State::Reaching {
+                    task: t,
+                    arrive: k + steps,
+                }
+            },
+        };
+        changed = true;
+    }
+    changed
+}
+
+/// Work starts once the robots at a task meet its traits (u > 0) and no
+/// mutex partner is in the way; the coalition and its rate are then fixed.
+/// Whether any task started.
+fn start_work(tl: &mut Timeline, robots: &mut [Robot], k: u64) -> bool {
+    let g = tl.g;
+    let mut changed = false;
+    for t in 0..g.problem.tasks().len() {
+        if tl.tasks[t].is_some() || g.is_milestone(t) {
+            continue;
+        }
+        let workers = working_at(robots, t);
+        let Some(steps) = g.work_steps(t, &workers) else {
+            continue;
+        };
+        if workers.is_empty() || tl.earliest_start(t, k, steps) != k {
+            continue;
+        }
+        for &r in &workers {
+            robots[r].state = State::InCoalition(t);
+        }
+        tl.join(t, &workers);
+        tl.commit(t, k, steps, workers);
+        changed = true;
+    }
+    changed
+}
+
+/// When nothing happened at step `k`, nothing will until a robot arrives or
+/// a task ends: the first such step, or None if neither is coming.
+fn next_event(tl: &Timeline, robots: &[Robot], k: u64) -> Option<u64> {
+    let arrival = robots
+        .iter()
+        .filter_map(|r| match r.state {
+            State::Reaching { arrive, .. } => Some(arrive),
+            _ => None,
+        })
+        .min();
+    tl.next_completion(k).into_iter().chain(arrival).min()
 }
 
 /// What robot `r` arriving at task `t` at step `k` does: waits for it to

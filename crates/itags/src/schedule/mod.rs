@@ -17,9 +17,13 @@
 //!
 //! Orders are chosen by list scheduling (earliest start first), improved by
 //! tabu search whose moves reverse a disjunction on the critical path.
-//! [`Scheduler::schedule_child`] is the incremental entry point of the
-//! allocation search: the parent's order, the new task placed at the best
-//! position in the robot's sequence, then a short tabu pass.
+//! Children of an allocation are scheduled incrementally: the parent's
+//! order, with the new member's task placed at the best position in its
+//! sequence ([`Prepared::child`]). The allocation search prepares each node
+//! it expands once ([`Scheduler::prepare`]), improves the parent's order
+//! by tabu search, then schedules every child with no tabu pass of its own:
+//! the children are many, the nodes expanded few. [`Scheduler::schedule_child`]
+//! is the same step with its own short tabu pass, for one child at a time.
 //!
 //! Files: `instance.rs` (an allocation's `Instance`: execution times and
 //! travel tables), `pass.rs` (the forward pass and critical path), `tabu.rs`
@@ -46,7 +50,9 @@ pub struct TabuParams {
     pub tenure: usize,
     /// Iterations of a search from scratch.
     pub iterations: usize,
-    /// Iterations after inserting a task for a child allocation.
+    /// Iterations after inserting a task for a child allocation, in
+    /// [`Scheduler::schedule_child`] only: the allocation search gives its
+    /// children none (see the module documentation).
     pub child_iterations: usize,
     /// Accept a tabu move when it beats the best makespan found.
     pub aspiration: bool,
