@@ -2,10 +2,14 @@
 //! from the motion layer.
 
 use std::collections::BTreeMap;
+use std::time::Instant;
 
-use super::{Schedule, ScheduleError};
+use serde::Serialize;
+
+use super::{Schedule, ScheduleError, Scheduler, TabuParams};
 use crate::motion::Motion;
-use crate::problem::{Allocation, Problem, RobotId};
+use crate::problem::traits::shortfalls;
+use crate::problem::{Allocation, PlannerKind, Problem, RobotId};
 use crate::solution::{Leg, RobotPlan, SolutionFile, Status, TaskPlan, SOLUTION_FORMAT};
 
 /// The solution file of a schedule. Legs depart when the robot's previous
@@ -106,4 +110,67 @@ pub fn unsolved_file(problem: &Problem, status: Status, reason: String) -> Solut
         robots: None,
         stats: serde_json::Map::new(),
     }
+}
+
+/// The solution file of a given allocation (what `itags schedule` writes):
+/// `solved` with its schedule and paths, or `infeasible` saying which
+/// requirements it leaves unmet or which move cannot be made. `planner` and
+/// `seed` are those `motion` was built with, recorded in the stats.
+pub fn allocation_solution(
+    problem: &Problem,
+    motion: &Motion,
+    alloc: &Allocation,
+    planner: PlannerKind,
+    seed: u64,
+) -> SolutionFile {
+    let clock = Instant::now();
+    let unmet = shortfalls(problem, alloc);
+    let mut solution = if !unmet.is_empty() {
+        let list: Vec<String> = unmet
+            .iter()
+            .map(|s| {
+                format!(
+                    "task \"{}\" needs {} {}, its coalition has {}",
+                    s.task, s.name, s.need, s.given
+                )
+            })
+            .collect();
+        let why = format!(
+            "the allocation leaves requirements unmet: {}",
+            list.join("; ")
+        );
+        unsolved_file(problem, Status::Infeasible, why)
+    } else {
+        let scheduler = Scheduler::new(problem, motion, TabuParams::default());
+        match scheduler
+            .schedule(alloc)
+            .and_then(|s| solution_file(problem, motion, alloc, &s))
+        {
+            Ok(solution) => solution,
+            Err(e) => unsolved_file(problem, Status::Infeasible, e.to_string()),
+        }
+    };
+    let m = motion.stats();
+    solution.set_stats(&ScheduleStats {
+        algorithm: "schedule",
+        planner,
+        seed,
+        seconds: clock.elapsed().as_secs_f64(),
+        motion_queries: m.queries,
+        motion_cache_hits: m.hits,
+        motion_seconds: m.planning_seconds,
+    });
+    solution
+}
+
+/// The `stats` of a solution file written by [`allocation_solution`].
+#[derive(Serialize)]
+struct ScheduleStats {
+    algorithm: &'static str,
+    planner: PlannerKind,
+    seed: u64,
+    seconds: f64,
+    motion_queries: u64,
+    motion_cache_hits: u64,
+    motion_seconds: f64,
 }
