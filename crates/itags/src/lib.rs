@@ -72,3 +72,8 @@ pub use problem::{Algorithm, Allocation, Diagnostic, PlannerKind, Problem, Repor
 pub use schedule::ScheduleError;
 pub use solution::{verify, SolutionFile, Status, Violation};
 pub use solve::{solve, ByteSizeError, Outcome, SolveOptions, Solver};
+
+/// The examples of docs/library.md, run as doctests so the guide stays true.
+#[cfg(doctest)]
+#[doc = include_str!("../../../docs/library.md")]
+struct LibraryGuide;
