@@ -64,9 +64,9 @@ use std::ops::RangeInclusive;
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64Mcg;
 
-use super::common::{
-    draw_units, layout, problem_file, sizes, species, task, team, uniform, MapKind, Parts, SiteKind,
-};
+use super::build::{draw_units, problem_file, sizes, species, task, team, uniform, Parts};
+use super::map_kind::MapKind;
+use super::sites::{layout, SiteKind};
 use crate::problem::file::{ProblemFile, RobotSpec, SpeciesSpec};
 
 /// Sizes of a generated problem and its map.

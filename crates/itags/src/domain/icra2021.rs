@@ -33,10 +33,9 @@ use std::ops::RangeInclusive;
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64Mcg;
 
-use super::common::{
-    draw_units, layout, problem_file, sizes, species, task, team, uniform, Parts, SiteKind,
-};
-pub use super::common::{MapKind, RobocupMapFile};
+use super::build::{draw_units, problem_file, sizes, species, task, team, uniform, Parts};
+pub use super::map_kind::{MapKind, RobocupMapFile};
+use super::sites::{layout, SiteKind};
 use crate::problem::file::{ProblemFile, SpeciesSpec};
 
 /// Sizes of a generated problem.

@@ -6,13 +6,15 @@
 //! random valid problems for tests and benchmarks, [`maps`] the generated
 //! maps.
 
-mod common;
+mod build;
 pub mod emergency;
 pub mod icra2021;
+mod map_kind;
 pub mod maps;
 pub mod random;
+mod sites;
 
-pub use common::{rebase_map_file, MapKind, RobocupMapFile};
+pub use map_kind::{rebase_map_file, MapKind, RobocupMapFile};
 
 use std::ops::RangeInclusive;
 
