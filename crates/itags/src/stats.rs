@@ -1,6 +1,7 @@
 //! The significance tests of the paper's experiments: Kruskal-Wallis over
 //! all configurations, then Dunn's post-hoc test for pairs, with Holm's
-//! adjustment of the p-values.
+//! adjustment of the p-values. The rank statistics are computed here; their
+//! chi-square and normal tails come from `statrs`.
 //!
 //! ```
 //! use itags::stats::kruskal_wallis;
@@ -10,6 +11,8 @@
 //! assert!((h - 27.0 / 7.0).abs() < 1e-12);
 //! assert!((p - 0.0495).abs() < 1e-4);
 //! ```
+
+use statrs::distribution::{ChiSquared, ContinuousCDF};
 
 /// Ranks of all values pooled (1-based, ties get their average rank), per
 /// group, and the tie correction sum of t^3 - t.
@@ -79,8 +82,7 @@ pub fn dunn(groups: &[Vec<f64>]) -> Vec<((usize, usize), f64)> {
             } else {
                 let se =
                     (spread * (1.0 / groups[i].len() as f64 + 1.0 / groups[j].len() as f64)).sqrt();
-                let z = (mean(i) - mean(j)) / se;
-                erfc(z.abs() / std::f64::consts::SQRT_2)
+                normal_two_sided((mean(i) - mean(j)) / se)
             };
             out.push(((i, j), p));
         }
@@ -102,90 +104,20 @@ pub fn holm(p: &[f64]) -> Vec<f64> {
     out
 }
 
-/// P(X > x) for X chi-square with `df` degrees of freedom.
+/// P(X > x) for X chi-square with `df` degrees of freedom (NaN unless
+/// `df` is positive).
 pub fn chi_square_upper(x: f64, df: f64) -> f64 {
     if x <= 0.0 {
         return 1.0;
     }
-    gamma_q(df / 2.0, x / 2.0)
+    ChiSquared::new(df).map_or(f64::NAN, |d| d.sf(x))
 }
 
-/// The regularised upper incomplete gamma function Q(a, x): a series below
-/// a + 1, a continued fraction (modified Lentz) above.
-fn gamma_q(a: f64, x: f64) -> f64 {
-    let ln_front = a * x.ln() - x - ln_gamma(a);
-    if x < a + 1.0 {
-        let (mut term, mut sum, mut ap) = (1.0 / a, 1.0 / a, a);
-        for _ in 0..1000 {
-            ap += 1.0;
-            term *= x / ap;
-            sum += term;
-            if term.abs() < sum.abs() * 1e-15 {
-                break;
-            }
-        }
-        (1.0 - sum * ln_front.exp()).clamp(0.0, 1.0)
-    } else {
-        let tiny = 1e-300;
-        let mut b = x + 1.0 - a;
-        let mut c = 1.0 / tiny;
-        let mut d = 1.0 / b;
-        let mut h = d;
-        for i in 1..1000 {
-            let an = -(i as f64) * (i as f64 - a);
-            b += 2.0;
-            d = an * d + b;
-            if d.abs() < tiny {
-                d = tiny;
-            }
-            c = b + an / c;
-            if c.abs() < tiny {
-                c = tiny;
-            }
-            d = 1.0 / d;
-            let delta = d * c;
-            h *= delta;
-            if (delta - 1.0).abs() < 1e-15 {
-                break;
-            }
-        }
-        (ln_front.exp() * h).clamp(0.0, 1.0)
-    }
-}
-
-/// ln Gamma(x) for x > 0 (Lanczos, g = 7, nine coefficients).
-fn ln_gamma(x: f64) -> f64 {
-    const G: [f64; 9] = [
-        0.999_999_999_999_809_9,
-        676.520_368_121_885_1,
-        -1_259.139_216_722_402_8,
-        771.323_428_777_653_1,
-        -176.615_029_162_140_6,
-        12.507_343_278_686_905,
-        -0.138_571_095_265_720_12,
-        9.984_369_578_019_572e-6,
-        1.505_632_735_149_311_6e-7,
-    ];
-    if x < 0.5 {
-        // Reflection.
-        return (std::f64::consts::PI / (std::f64::consts::PI * x).sin()).ln() - ln_gamma(1.0 - x);
-    }
-    let x = x - 1.0;
-    let mut a = G[0];
-    let t = x + 7.5;
-    for (i, &g) in G.iter().enumerate().skip(1) {
-        a += g / (x + i as f64);
-    }
-    0.5 * (2.0 * std::f64::consts::PI).ln() + (x + 0.5) * t.ln() - t + a.ln()
-}
-
-/// The complementary error function, through Q(1/2, x^2).
-fn erfc(x: f64) -> f64 {
-    if x < 0.0 {
-        2.0 - erfc(-x)
-    } else {
-        gamma_q(0.5, x * x)
-    }
+/// P(|Z| > |z|) for Z standard normal, as P(X > z^2) for X chi-square with
+/// one degree of freedom: statrs 0.18's `erfc` (behind `Normal::sf`) is
+/// good to about 1e-10 relative, its incomplete gamma to about 1e-14.
+fn normal_two_sided(z: f64) -> f64 {
+    chi_square_upper(z * z, 1.0)
 }
 
 #[cfg(test)]
@@ -203,10 +135,25 @@ mod tests {
         }
         // df = 1 at x = 3.841458820694124 (the 5% critical value).
         assert!((chi_square_upper(3.841_458_820_694_124, 1.0) - 0.05).abs() < 1e-10);
-        // ln Gamma(5) = ln 24, ln Gamma(0.5) = ln sqrt(pi).
-        assert!((ln_gamma(5.0) - 24f64.ln()).abs() < 1e-12);
-        assert!((ln_gamma(0.5) - std::f64::consts::PI.sqrt().ln()).abs() < 1e-12);
-        assert!((erfc(1.0) - 0.157_299_207_050_285_13).abs() < 1e-12);
+        assert_eq!(chi_square_upper(0.0, 3.0), 1.0);
+    }
+
+    #[test]
+    fn tails_against_independent_values() {
+        // Chi-square, df = 4: P(X > x) = exp(-x / 2) (1 + x / 2); at x = 6,
+        // 4 exp(-3) = 0.199148273471456...
+        let p = chi_square_upper(6.0, 4.0);
+        assert!((p - 4.0 * (-3.0f64).exp()).abs() < 1e-14, "{p}");
+        assert!((p - 0.199_148_273_471_456).abs() < 1e-14, "{p}");
+        // Normal: 1.959963984540054 is the 97.5% quantile, so the two tails
+        // beyond it hold 5%; at z = sqrt(2) they hold erfc(1).
+        for z in [1.959_963_984_540_054, -1.959_963_984_540_054] {
+            let p = normal_two_sided(z);
+            assert!((p - 0.05).abs() < 1e-15, "{p}");
+        }
+        let p = normal_two_sided(std::f64::consts::SQRT_2);
+        assert!((p - 0.157_299_207_050_285_13).abs() < 1e-15, "{p}");
+        assert_eq!(normal_two_sided(0.0), 1.0);
     }
 
     #[test]
