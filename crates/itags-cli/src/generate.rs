@@ -2,13 +2,14 @@
 
 use std::process::ExitCode;
 
+use itags::domain::Domain;
 use itags::problem::{to_pretty_json, Problem};
 
 use crate::common::*;
 
 #[allow(clippy::too_many_arguments)]
 pub fn generate(
-    domain: &str,
+    domain: Domain,
     count: u64,
     seed: u64,
     robots: Option<&str>,
@@ -36,20 +37,19 @@ pub fn generate(
     } else {
         "is invalid (a bug)"
     };
-    let generator = match (Generator::named(domain, robots, tasks, map), roof_survivors) {
-        (Err(e), _) => return fail(e),
-        (Ok(Generator::Icra2021(g)), Some(share)) => {
+    let generator = match (Generator::new(domain, robots, tasks, map), roof_survivors) {
+        (Generator::Icra2021(g), Some(share)) => {
             Generator::Icra2021(itags::domain::icra2021::Icra2021 {
                 roof_survivors: share,
                 ..g
             })
         }
-        (Ok(_), Some(_)) => {
+        (_, Some(_)) => {
             return fail(format!(
                 "--roof-survivors is for icra2021 only ({domain} has roof sites of its own)"
             ))
         }
-        (Ok(g), None) => g,
+        (g, None) => g,
     };
     if out.is_none() && count != 1 {
         return fail("give --out DIR to write more than one problem".to_string());

@@ -95,7 +95,7 @@ enum Command {
     /// for a seed; every problem is valid. See docs/domains.md.
     Generate {
         /// The domain: icra2021 or emergency.
-        domain: String,
+        domain: itags::domain::Domain,
         /// How many problems.
         #[arg(long, default_value_t = 1)]
         count: u64,
@@ -307,7 +307,7 @@ fn main() -> ExitCode {
             roof_survivors,
             out,
         } => generate::generate(
-            &domain,
+            domain,
             count,
             seed,
             robots.as_deref(),

@@ -460,17 +460,18 @@ fn a_robocup_emergency_problem_solves_and_verifies() {
 
 #[test]
 fn map_names_parse() {
-    assert_eq!("blocks".parse::<MapKind>(), Ok(MapKind::Blocks));
-    assert_eq!(MapKind::named("city", Some(1.0)), Ok(MapKind::City));
-    assert!(MapKind::named("city", Some(0.001))
-        .unwrap_err()
-        .contains("RoboCup map file"));
-    assert!("harbour"
-        .parse::<MapKind>()
-        .unwrap_err()
-        .contains("unknown map"));
+    use itags::domain::MapKindError;
+    assert_eq!("blocks".parse::<MapKind>().unwrap(), MapKind::Blocks);
+    assert_eq!(MapKind::named("city", Some(1.0)).unwrap(), MapKind::City);
+    let e = MapKind::named("city", Some(0.001)).unwrap_err();
+    assert!(matches!(e, MapKindError::Scale(s, _) if s == 0.001));
+    assert!(e.to_string().contains("RoboCup map file"), "{e}");
+    let e = "harbour".parse::<MapKind>().unwrap_err();
+    assert!(matches!(e, MapKindError::Unknown(_)));
+    assert!(e.to_string().contains("unknown map"), "{e}");
     let missing = MapKind::named("no/such/map.gml", None).unwrap_err();
-    assert!(missing.contains("cannot read"), "{missing}");
+    assert!(matches!(missing, MapKindError::Robocup(_)));
+    assert!(missing.to_string().contains("cannot read"), "{missing}");
 }
 
 #[test]

@@ -30,34 +30,42 @@ impl MapKind {
     /// `blocks`, `city`, or the path of a RoboCup GML map (ending in `.gml`,
     /// its `scenario.xml` beside it), loaded now with `scale` (default 1).
     /// A scale is only meaningful for a map file.
-    pub fn named(text: &str, scale: Option<f64>) -> Result<MapKind, String> {
+    pub fn named(text: &str, scale: Option<f64>) -> Result<MapKind, MapKindError> {
         let kind = match text {
             "blocks" => MapKind::Blocks,
             "city" => MapKind::City,
             _ if text.ends_with(".gml") => {
-                return RobocupMapFile::load(text, scale.unwrap_or(1.0))
-                    .map(MapKind::Robocup)
-                    .map_err(|e| e.to_string());
+                return Ok(MapKind::Robocup(RobocupMapFile::load(
+                    text,
+                    scale.unwrap_or(1.0),
+                )?));
             }
-            _ => {
-                return Err(format!(
-                    "unknown map \"{text}\"; known: {}, or a RoboCup map PATH.gml",
-                    MapKind::NAMES.join(", ")
-                ))
-            }
+            _ => return Err(MapKindError::Unknown(text.to_string())),
         };
         match scale {
-            Some(s) if s != 1.0 => Err(format!(
-                "a scale ({s}) applies to a RoboCup map file, not to the generated map \"{text}\""
-            )),
+            Some(s) if s != 1.0 => Err(MapKindError::Scale(s, text.to_string())),
             _ => Ok(kind),
         }
     }
 }
 
+/// Why a map name does not name a map.
+#[derive(Debug, thiserror::Error)]
+pub enum MapKindError {
+    /// Neither a generated map's name nor a `.gml` path.
+    #[error("unknown map \"{0}\"; known: blocks, city, or a RoboCup map PATH.gml")]
+    Unknown(String),
+    /// A scale was given for a generated map.
+    #[error("a scale ({0}) applies to a RoboCup map file, not to the generated map \"{1}\"")]
+    Scale(f64, String),
+    /// The RoboCup map file (or its scenario) could not be read.
+    #[error(transparent)]
+    Robocup(#[from] RobocupError),
+}
+
 impl std::str::FromStr for MapKind {
-    type Err = String;
-    fn from_str(s: &str) -> Result<MapKind, String> {
+    type Err = MapKindError;
+    fn from_str(s: &str) -> Result<MapKind, MapKindError> {
         MapKind::named(s, None)
     }
 }

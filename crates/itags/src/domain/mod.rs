@@ -14,58 +14,78 @@ pub mod maps;
 pub mod random;
 mod sites;
 
-pub use map_kind::{rebase_map_file, MapKind, RobocupMapFile};
+pub use map_kind::{rebase_map_file, MapKind, MapKindError, RobocupMapFile};
 
 use std::ops::RangeInclusive;
 
+use strum::{Display, EnumIter, EnumString, IntoStaticStr};
+
+use crate::names::{unknown, UnknownName};
 use crate::problem::file::ProblemFile;
+
+/// The problem domains, by name.
+///
+/// ```
+/// use itags::domain::Domain;
+/// assert_eq!("emergency".parse::<Domain>(), Ok(Domain::Emergency));
+/// assert!("warehouse".parse::<Domain>().unwrap_err().to_string().contains("icra2021, emergency"));
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Display, EnumIter, EnumString, IntoStaticStr)]
+#[strum(parse_err_ty = UnknownName, parse_err_fn = unknown_domain)]
+pub enum Domain {
+    /// The paper's emergency-response problems ([`icra2021`]).
+    #[strum(serialize = "icra2021")]
+    Icra2021,
+    /// This project's richer emergency domain ([`emergency`]).
+    #[strum(serialize = "emergency")]
+    Emergency,
+}
+
+fn unknown_domain(s: &str) -> UnknownName {
+    unknown::<Domain>("domain", s)
+}
 
 /// A problem generator chosen by name, as on a command line.
 ///
 /// ```
-/// use itags::domain::{Generator, MapKind};
-/// let g = Generator::named("emergency", Some(6..=6), None, MapKind::City).unwrap();
+/// use itags::domain::{Domain, Generator, MapKind};
+/// let g = Generator::new(Domain::Emergency, Some(6..=6), None, MapKind::City);
 /// assert_eq!(g.generate(3).robots.len(), 6);
-/// assert!(Generator::named("warehouse", None, None, MapKind::Blocks).is_err());
 /// ```
 #[derive(Clone, Debug, PartialEq)]
 pub enum Generator {
+    /// The paper's generator.
     Icra2021(icra2021::Icra2021),
+    /// The emergency domain's generator.
     Emergency(emergency::Emergency),
 }
 
 impl Generator {
-    pub const NAMES: &'static [&'static str] = &["icra2021", "emergency"];
-
-    /// The domain `name` with its default sizes, save those given.
-    pub fn named(
-        name: &str,
+    /// The generator of `domain` with its default sizes, save those given.
+    pub fn new(
+        domain: Domain,
         robots: Option<RangeInclusive<usize>>,
         tasks: Option<RangeInclusive<usize>>,
         map: MapKind,
-    ) -> Result<Generator, String> {
-        match name {
-            "icra2021" => {
+    ) -> Generator {
+        match domain {
+            Domain::Icra2021 => {
                 let d = icra2021::Icra2021::default();
-                Ok(Generator::Icra2021(icra2021::Icra2021 {
+                Generator::Icra2021(icra2021::Icra2021 {
                     robots: robots.unwrap_or(d.robots),
                     tasks: tasks.unwrap_or(d.tasks),
                     map,
                     ..d
-                }))
+                })
             }
-            "emergency" => {
+            Domain::Emergency => {
                 let d = emergency::Emergency::default();
-                Ok(Generator::Emergency(emergency::Emergency {
+                Generator::Emergency(emergency::Emergency {
                     robots: robots.unwrap_or(d.robots),
                     tasks: tasks.unwrap_or(d.tasks),
                     map,
-                }))
+                })
             }
-            _ => Err(format!(
-                "unknown domain \"{name}\"; known: {}",
-                Generator::NAMES.join(", ")
-            )),
         }
     }
 
