@@ -8,31 +8,39 @@ use serde::{Deserialize, Serialize};
 /// Lengths closer than this are treated as equal (map units).
 pub const LENGTH_EPS: f64 = 1e-9;
 
-/// A point of the plane, in map units.
+/// A point of the plane, in map units (metres). Files write it as `[x, y]`.
 #[derive(Clone, Copy, Debug, PartialEq, Default, Serialize, Deserialize)]
 #[serde(from = "[f64; 2]", into = "[f64; 2]")]
 pub struct Point {
+    /// Abscissa, in map units; grows to the right in pictures.
     pub x: f64,
+    /// Ordinate, in map units; grows upwards in pictures.
     pub y: f64,
 }
 
 impl Point {
+    /// The point `[x, y]`; usable in constants.
     pub const fn new(x: f64, y: f64) -> Point {
         Point { x, y }
     }
 
+    /// Whether neither coordinate is NaN or infinite, as the format requires
+    /// of every number.
     pub fn is_finite(self) -> bool {
         self.x.is_finite() && self.y.is_finite()
     }
 
+    /// Euclidean distance to `other`, in map units.
     pub fn distance(self, other: Point) -> f64 {
         (self.x - other.x).hypot(self.y - other.y)
     }
 
+    /// The vector from `other` to `self`, as a point.
     pub fn minus(self, other: Point) -> Point {
         Point::new(self.x - other.x, self.y - other.y)
     }
 
+    /// Dot product, treating both points as vectors from the origin.
     pub fn dot(self, other: Point) -> f64 {
         self.x * other.x + self.y * other.y
     }
@@ -56,10 +64,14 @@ impl std::fmt::Display for Point {
     }
 }
 
-/// An axis-aligned rectangle.
+/// An axis-aligned rectangle, in map units: map bounds, bounding boxes,
+/// what a picture shows.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Rect {
+    /// The corner with the smallest x and y.
     pub min: Point,
+    /// The corner with the largest x and y (>= `min` in both for a
+    /// non-empty rectangle).
     pub max: Point,
 }
 
@@ -96,10 +108,12 @@ impl Rect {
             && p.y + r <= self.max.y + LENGTH_EPS
     }
 
+    /// Extent along x, in map units.
     pub fn width(&self) -> f64 {
         self.max.x - self.min.x
     }
 
+    /// Extent along y, in map units.
     pub fn height(&self) -> f64 {
         self.max.y - self.min.y
     }
@@ -201,18 +215,28 @@ pub fn segments_intersect(a: Point, b: Point, c: Point, d: Point) -> bool {
 /// What makes a ring unusable as a polygon.
 #[derive(Clone, Debug, PartialEq)]
 pub enum RingDefect {
+    /// The ring has this many points, fewer than the 3 a polygon needs.
     TooFewPoints(usize),
+    /// The point at this index (from 0) has a NaN or infinite coordinate.
     NotFinite(usize),
+    /// The same point appears twice (a closed ring, which repeats its first
+    /// point at the end, is reported this way).
     RepeatedPoint {
+        /// Index of the first occurrence, from 0.
         first: usize,
+        /// Index of the repeat, greater than `first`.
         second: usize,
     },
     /// Edges `first` and `second` (edge i runs from point i to point i + 1)
     /// cross or overlap.
     SelfIntersection {
+        /// The lower-numbered edge.
         first: usize,
+        /// The higher-numbered edge.
         second: usize,
     },
+    /// All points lie on one line, or the enclosed area is within
+    /// [`LENGTH_EPS`] of zero.
     ZeroArea,
 }
 

@@ -72,8 +72,15 @@ use crate::problem::file::{ProblemFile, RobotSpec, SpeciesSpec};
 /// Sizes of a generated problem and its map.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Emergency {
+    /// The team size is drawn uniformly from this range (non-empty); the
+    /// first six robots are the fixed team of the module documentation.
+    /// Default 6 to 12.
     pub robots: RangeInclusive<usize>,
+    /// The task count is drawn uniformly from this range (non-empty) and
+    /// met exactly by the task units. Default 12 to 45.
     pub tasks: RangeInclusive<usize>,
+    /// The map the problem is set on; default [`MapKind::Blocks`], the
+    /// paper's kind of map.
     pub map: MapKind,
 }
 

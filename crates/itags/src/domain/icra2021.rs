@@ -42,8 +42,15 @@ use crate::problem::file::{ProblemFile, SpeciesSpec};
 /// Sizes of a generated problem.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Icra2021 {
+    /// The team size is drawn uniformly from this range (non-empty); the
+    /// first robots are one aerial, one ground and one utility robot (two
+    /// aerial ones when survivors are on roofs). Default 6 to 12.
     pub robots: RangeInclusive<usize>,
+    /// The task count is drawn uniformly from this range (non-empty) and
+    /// met exactly by scenario units of 1 or 3 tasks. Default 12 to 45.
     pub tasks: RangeInclusive<usize>,
+    /// The map the problem is set on; default [`MapKind::Blocks`], the
+    /// paper's kind of map.
     pub map: MapKind,
     /// Share of survivors on a roof, where only the air reaches them (0,
     /// the default, is the paper's generator, byte for byte). Their tasks

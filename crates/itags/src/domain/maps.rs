@@ -41,6 +41,9 @@ pub struct BlocksMap {
     /// Radius of the circle around a building, drawn in
     /// `[min_radius, max_radius]`.
     pub min_radius: f64,
+    /// Largest radius of the circle around a building, in map units (at
+    /// least 0.5 is used; a `min_radius` above it is lowered to it).
+    /// Default 60.
     pub max_radius: f64,
     /// Least distance between two buildings, and between a building and the
     /// bounds.

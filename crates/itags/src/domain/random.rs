@@ -26,17 +26,28 @@ use crate::problem::file::{
 /// Sizes and densities of a random problem.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RandomProblem {
+    /// Robots in the team (at least 1: 0 counts as 1); robot 0 is of
+    /// species 0, so every trait is in the team. Default 5.
     pub robots: usize,
+    /// Tasks, each requiring about one to three robots' worth of some
+    /// traits, never more than the team has. Default 8.
     pub tasks: usize,
+    /// Trait columns, named `trait-0`, `trait-1`, ... (at least 1). Default 3.
     pub traits: usize,
+    /// Species (at least 1), alternately in space `ground` (even) and `air`
+    /// (odd); species 0 has every trait. Default 3.
     pub species: usize,
     /// Cells per side of the square map; 0 gives an open map.
     pub cells: usize,
+    /// Side of a cell in map units (metres); the map is `cells * cell_size`
+    /// wide. Default 25.
     pub cell_size: f64,
     /// Share of cells holding a building.
     pub building_density: f64,
     /// Chance that a pair (i, j), i < j, is a precedence pair.
     pub precedence_density: f64,
+    /// Mutex pairs drawn at random (two distinct tasks each; repeats are
+    /// possible); none with fewer than 2 tasks. Default 1.
     pub mutex_pairs: usize,
 }
 

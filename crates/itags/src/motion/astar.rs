@@ -52,23 +52,6 @@ impl PartialOrd for Entry {
 /// `valid(u, v)` says whether an edge may be used (called lazily, at most
 /// once per edge and search); `heuristic(v)` must never overestimate the
 /// remaining cost. Returns the nodes of the path and its cost.
-///
-/// ```
-/// use itags::motion::astar::lazy_astar;
-/// // A square 0-1-2-3 with the diagonal 0-2; the diagonal is blocked.
-/// let edges = [(0, 1, 1.0), (1, 2, 1.0), (0, 3, 1.0), (3, 2, 1.0), (0, 2, 1.4)];
-/// let (path, cost) = lazy_astar(
-///     4, 0, 2,
-///     |u, _parent, out: &mut Vec<(usize, f64, bool)>| {
-///         for &(a, b, w) in &edges {
-///             if a == u { out.push((b, w, false)) } else if b == u { out.push((a, w, false)) }
-///         }
-///     },
-///     |u, v| (u.min(v), u.max(v)) != (0, 2),
-///     |_| 0.0,
-/// ).unwrap();
-/// assert_eq!((path, cost), (vec![0, 1, 2], 2.0));
-/// ```
 pub fn lazy_astar(
     n: usize,
     start: usize,
@@ -124,4 +107,39 @@ pub fn lazy_astar(
         }
     }
     None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_blocked_edge_is_dropped_and_the_next_shortest_path_found() {
+        // A square 0-1-2-3 with the diagonal 0-2; the diagonal is blocked.
+        let edges = [
+            (0, 1, 1.0),
+            (1, 2, 1.0),
+            (0, 3, 1.0),
+            (3, 2, 1.0),
+            (0, 2, 1.4),
+        ];
+        let (path, cost) = lazy_astar(
+            4,
+            0,
+            2,
+            |u, _parent, out: &mut Vec<(usize, f64, bool)>| {
+                for &(a, b, w) in &edges {
+                    if a == u {
+                        out.push((b, w, false))
+                    } else if b == u {
+                        out.push((a, w, false))
+                    }
+                }
+            },
+            |u, v| (u.min(v), u.max(v)) != (0, 2),
+            |_| 0.0,
+        )
+        .unwrap();
+        assert_eq!((path, cost), (vec![0, 1, 2], 2.0));
+    }
 }

@@ -99,8 +99,14 @@ impl SelectionFunction<Indexed> for NearSegment {
 /// width above pi).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Corner {
+    /// Where a path of the disc's centre bends: the wall vertex itself for a
+    /// point robot, else a mitre offset at least the radius out from it
+    /// (one of several for a sharp vertex).
     pub at: Point,
+    /// Start of the free sector, in radians counter-clockwise from the +x
+    /// axis (any real value; read modulo 2 pi).
     pub sector_start: f64,
+    /// Angular width of the free sector, in radians, in (pi, 2 pi].
     pub sector_width: f64,
 }
 
@@ -142,11 +148,18 @@ const ANGLE_TOLERANCE: f64 = 1e-9;
 /// Why a point is not free.
 #[derive(Clone, Debug, PartialEq)]
 pub enum NotFree {
+    /// The centre is outside the map bounds (or a coordinate is not finite).
     OutsideBounds,
+    /// The centre is strictly inside this obstacle: an index into the
+    /// obstacles given to [`FreeSpace::new`] (only those that block the
+    /// space); [`FreeSpace::explain`] turns it into the obstacle's name.
     InObstacle(usize),
+    /// The space has regions and the centre is in none of them (nor on a
+    /// region's boundary).
     OutsideRegions,
     /// The centre is free but a wall is closer than the radius.
     TooClose {
+        /// Distance from the centre to the nearest wall, in map units.
         clearance: f64,
     },
 }
@@ -266,10 +279,13 @@ impl FreeSpace {
         FreeSpace::new(None, Vec::new(), Vec::new(), radius)
     }
 
+    /// The radius of the disc this space is for (the species' `radius`),
+    /// in map units; 0 for a point robot.
     pub fn radius(&self) -> f64 {
         self.radius
     }
 
+    /// The map bounds, or `None` for an unbounded (open) space.
     pub fn bounds(&self) -> Option<Rect> {
         self.bounds
     }
@@ -333,6 +349,8 @@ impl FreeSpace {
         Ok(())
     }
 
+    /// Whether a disc of this space's radius may stand at `p`:
+    /// [`FreeSpace::check_point`] without the reason.
     pub fn point_free(&self, p: Point) -> bool {
         self.check_point(p).is_ok()
     }

@@ -3,8 +3,9 @@
 //! A roadmap of seeded random samples of the free space, each joined to its
 //! nearest neighbours, is built without any collision check. A query joins
 //! start and goal to their nearest roadmap nodes and searches for a shortest
-//! path, checking only the edges the search is about to use (the lazy A* of
-//! [`super::astar`]); an invalid edge is dropped and the search goes on.
+//! path, checking only the edges the search is about to use (a lazy A*, the
+//! one the visibility planner uses too); an invalid edge is dropped and the
+//! search goes on.
 //! Answers are kept, so later queries of the same free space reuse them.
 //! When start and goal are not connected, the roadmap grows (each level
 //! doubles the samples) up to a bound. The path is then shortcut.
@@ -102,6 +103,10 @@ struct Samples {
     exhausted: bool,
 }
 
+/// The Lazy PRM planner ([`PlannerKind::LazyPrm`](crate::problem::PlannerKind::LazyPrm))
+/// for one free space: its seeded sample stream and the roadmap levels
+/// built from it so far. Answers [`MotionError::NotFound`] when even the
+/// largest level joins no path, [`MotionError::Timeout`] past the deadline.
 pub struct LazyPrm {
     space: Arc<FreeSpace>,
     options: LazyPrmOptions,

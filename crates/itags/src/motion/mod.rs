@@ -19,10 +19,10 @@
 //! assert_eq!(motion.stats().hits, 1);
 //! ```
 
-pub mod astar;
+mod astar;
 pub mod freespace;
 pub mod lazy_prm;
-pub mod roadmap;
+mod roadmap;
 pub mod straight;
 pub mod visibility;
 
@@ -39,21 +39,37 @@ use crate::problem::{Map, PointId, Problem, SpeciesId};
 /// Why there is no path.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum MotionError {
+    /// The start point (given) is not in the species' free space, for the
+    /// reason given; no planner is tried.
     #[error("the start {0} is not free: {1}")]
     StartNotFree(Point, NotFree),
+    /// The goal point (given) is not in the species' free space, for the
+    /// reason given; no planner is tried.
     #[error("the goal {0} is not free: {1}")]
     GoalNotFree(Point, NotFree),
+    /// An exact planner (visibility) proved that no path joins the two
+    /// points: they lie in different parts of the free space.
     #[error("the goal cannot be reached from the start")]
     Unreachable,
+    /// The straight planner's only candidate, the segment, leaves the free
+    /// space; another path may exist.
     #[error("the straight line is blocked")]
     Blocked,
+    /// A sampling planner's deadline passed before it found a path.
+    #[error("timed out after {seconds} s with a roadmap of {nodes} nodes")]
+    Timeout {
+        /// The deadline that passed, in seconds.
+        seconds: f64,
+        /// Roadmap samples searched before giving up.
+        nodes: usize,
+    },
     /// A sampling planner gave up: the goal may be unreachable, or the way
     /// too narrow for the samples.
-    /// A planner's deadline passed first.
-    #[error("timed out after {seconds} s with a roadmap of {nodes} nodes")]
-    Timeout { seconds: f64, nodes: usize },
     #[error("no path found in a roadmap of {nodes} nodes (the goal may be unreachable, or the way too narrow for sampling; the visibility planner is exact)")]
-    NotFound { nodes: usize },
+    NotFound {
+        /// Samples in the largest roadmap searched.
+        nodes: usize,
+    },
 }
 
 impl MotionError {
@@ -121,7 +137,12 @@ pub(crate) fn endpoints(
 /// A memoised answer: the path from the lower point id to the higher.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Route {
+    /// Length of `path` in map units; divided by a species' speed it gives
+    /// the travel time in seconds.
     pub length: f64,
+    /// The collision-free polyline from the lower point id to the higher,
+    /// shared by every query between the same two points (a single point
+    /// when they are equal).
     pub path: Arc<[Point]>,
 }
 
@@ -137,10 +158,16 @@ struct SpaceEntry {
 /// Counters of the motion layer, for a solution's stats.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct MotionStats {
+    /// Length and path queries between the problem's points, memoised or
+    /// not (written as `motion_queries` in a solution's stats).
     pub queries: u64,
+    /// Those of `queries` answered from the memo without planning
+    /// (`motion_cache_hits`).
     pub hits: u64,
     /// Seconds spent planning (cache misses only).
     pub planning_seconds: f64,
+    /// Distinct free spaces, one per (space, radius) pair among the species;
+    /// each has its own planner and memo.
     pub free_spaces: usize,
 }
 
@@ -376,6 +403,8 @@ impl Motion {
         }
     }
 
+    /// The counters so far. The counts depend only on which queries were
+    /// asked, not on their threads or timing; the seconds are wall time.
     pub fn stats(&self) -> MotionStats {
         MotionStats {
             queries: self.queries.load(Ordering::Relaxed),

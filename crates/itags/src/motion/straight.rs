@@ -7,11 +7,16 @@ use super::freespace::FreeSpace;
 use super::{endpoints, MotionError, SpacePlanner};
 use crate::geometry::Point;
 
+/// The straight planner ([`PlannerKind::Straight`](crate::problem::PlannerKind::Straight)):
+/// the segment from start to goal when the disc may follow it, else
+/// [`MotionError::Blocked`]. Never searches, so it is exact only where every
+/// straight line is free (open maps).
 pub struct Straight {
     space: Arc<FreeSpace>,
 }
 
 impl Straight {
+    /// The straight planner for one free space; builds nothing.
     pub fn new(space: Arc<FreeSpace>) -> Straight {
         Straight { space }
     }

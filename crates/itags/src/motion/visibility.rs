@@ -19,6 +19,10 @@ use super::roadmap::LazyGraph;
 use super::{endpoints, MotionError, SpacePlanner};
 use crate::geometry::Point;
 
+/// The visibility planner ([`PlannerKind::Visibility`](crate::problem::PlannerKind::Visibility)),
+/// the default: shortest paths through the free space's convex corners (see
+/// the module documentation for how exact they are); [`MotionError::Unreachable`]
+/// when none exists.
 pub struct Visibility {
     space: Arc<FreeSpace>,
     /// Corner pairs tangent at both ends.
@@ -30,6 +34,8 @@ fn angle(from: Point, to: Point) -> f64 {
 }
 
 impl Visibility {
+    /// The visibility planner for one free space. The candidate graph is
+    /// built on the first query (or by [`Visibility::prepare`]).
     pub fn new(space: Arc<FreeSpace>) -> Visibility {
         Visibility {
             space,

@@ -19,18 +19,25 @@ pub enum Segment {
 pub struct JsonPath(pub Vec<Segment>);
 
 impl JsonPath {
+    /// The path of the whole document (displayed as `(document)`), where
+    /// every path starts.
     pub fn root() -> JsonPath {
         JsonPath(Vec::new())
     }
 
+    /// This path extended into the object member `key`, e.g. `.tasks`.
     pub fn key(&self, key: &str) -> JsonPath {
         self.with(Segment::Key(key.to_string()))
     }
 
+    /// This path extended into array element `i` (from 0), e.g. `[2]`.
     pub fn index(&self, i: usize) -> JsonPath {
         self.with(Segment::Index(i))
     }
 
+    /// This path extended into the `i`-th member (from 0) of an object, whose
+    /// key is `key`: for objects that may repeat a key (trait maps,
+    /// `places`), so that the right one is located.
     pub fn member(&self, i: usize, key: &str) -> JsonPath {
         self.with(Segment::Member(i, key.to_string()))
     }
@@ -62,27 +69,37 @@ impl fmt::Display for JsonPath {
     }
 }
 
+/// How bad a [`Diagnostic`] is. Ordered: `Warning < Error`, so that sorting
+/// in reverse puts errors first.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
 pub enum Severity {
+    /// Suspicious but readable (an unknown key, a trait no task requires):
+    /// the problem still loads.
     Warning,
+    /// The problem cannot be used as written; loading fails.
     Error,
 }
 
 /// A line and column in the source text, both counted from 1.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Location {
+    /// Line number, from 1.
     pub line: usize,
+    /// Column number, from 1.
     pub column: usize,
 }
 
 /// One finding about a problem file.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Diagnostic {
+    /// Whether the finding stops the problem from loading.
     pub severity: Severity,
     /// Where the offending value is.
     pub path: JsonPath,
     /// The item at fault in words, e.g. `task "fire-1"`, when there is one.
     pub item: Option<String>,
+    /// What is wrong, in a sentence without the path or item (those are
+    /// printed before it), e.g. `duration is -1; it must not be negative`.
     pub message: String,
     /// How to fix it.
     pub help: Option<String>,
@@ -91,6 +108,9 @@ pub struct Diagnostic {
 }
 
 impl Diagnostic {
+    /// An error at `path`, with no item, help or location yet (add them with
+    /// [`Diagnostic::item`] and [`Diagnostic::help`]; the parser fills in the
+    /// location).
     pub fn error(path: JsonPath, message: impl Into<String>) -> Diagnostic {
         Diagnostic {
             severity: Severity::Error,
@@ -102,6 +122,7 @@ impl Diagnostic {
         }
     }
 
+    /// A warning at `path`; otherwise as [`Diagnostic::error`].
     pub fn warning(path: JsonPath, message: impl Into<String>) -> Diagnostic {
         Diagnostic {
             severity: Severity::Warning,
@@ -109,16 +130,19 @@ impl Diagnostic {
         }
     }
 
+    /// The same diagnostic naming the item at fault, e.g. `task "fire-1"`.
     pub fn item(mut self, item: impl Into<String>) -> Diagnostic {
         self.item = Some(item.into());
         self
     }
 
+    /// The same diagnostic with a hint on how to fix it.
     pub fn help(mut self, help: impl Into<String>) -> Diagnostic {
         self.help = Some(help.into());
         self
     }
 
+    /// Whether its severity is [`Severity::Error`].
     pub fn is_error(&self) -> bool {
         self.severity == Severity::Error
     }
@@ -150,14 +174,20 @@ impl fmt::Display for Diagnostic {
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[error("{}", render(.diagnostics, None))]
 pub struct Report {
+    /// Every finding. From text ([`Problem::parse`](super::Problem::parse),
+    /// [`Problem::load`](super::Problem::load)): errors before warnings, each
+    /// in document order (by line and column); from a document built in code,
+    /// in the order of the checks.
     pub diagnostics: Vec<Diagnostic>,
 }
 
 impl Report {
+    /// The diagnostics of severity [`Severity::Error`], in order.
     pub fn errors(&self) -> impl Iterator<Item = &Diagnostic> {
         self.diagnostics.iter().filter(|d| d.is_error())
     }
 
+    /// The diagnostics of severity [`Severity::Warning`], in order.
     pub fn warnings(&self) -> impl Iterator<Item = &Diagnostic> {
         self.diagnostics.iter().filter(|d| !d.is_error())
     }

@@ -59,10 +59,13 @@ impl TaskNetwork {
         })
     }
 
+    /// The number of tasks `n` (with or without precedence); tasks are
+    /// numbered `0..n`.
     pub fn len(&self) -> usize {
         self.preds.len()
     }
 
+    /// Whether the network has no tasks at all (not merely no precedence).
     pub fn is_empty(&self) -> bool {
         self.preds.is_empty()
     }

@@ -36,7 +36,11 @@ pub const CENTROID_CLEARANCE: f64 = 1.0;
 /// (not closed: the first point is not repeated at the end).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Area {
+    /// The area's `gml:id` in the map file; a problem that loads the map
+    /// names its obstacles `building-<id>` and its regions `road-<id>`.
     pub id: String,
+    /// The outline in map units (file coordinates times the scale), either
+    /// orientation.
     pub polygon: Vec<Point>,
 }
 
@@ -61,7 +65,9 @@ pub enum RobocupError {
     /// A file could not be read.
     #[error("cannot read {}: {source}", path.display())]
     Io {
+        /// The file that could not be read: the map, or its `scenario.xml`.
         path: PathBuf,
+        /// What the operating system reported.
         #[source]
         source: std::io::Error,
     },
@@ -71,7 +77,9 @@ pub enum RobocupError {
         /// The path, or [`GML_LABEL`] / [`SCENARIO_LABEL`] for text given to
         /// [`parse`].
         file: String,
+        /// The line of the error, from 1.
         line: u32,
+        /// The XML parser's description of the error.
         message: String,
     },
     /// Well-formed XML that is not a usable map or scenario.
@@ -80,12 +88,18 @@ pub enum RobocupError {
         /// The path, or [`GML_LABEL`] / [`SCENARIO_LABEL`] for text given to
         /// [`parse`].
         file: String,
+        /// The line of the element at fault, from 1.
         line: u32,
+        /// What is wrong with the element, e.g. a face that is not a simple
+        /// polygon.
         message: String,
     },
     /// The scale factor is not a positive finite number.
     #[error("scale must be a positive finite number, not {scale}")]
-    Scale { scale: f64 },
+    Scale {
+        /// The scale given.
+        scale: f64,
+    },
 }
 
 impl RobocupError {

@@ -1,14 +1,5 @@
 //! Charts of experiment results as SVG: box plots (one box per
 //! configuration, as the paper's Fig. 4 and 5) and bar charts.
-//!
-//! ```
-//! use itags::render::chart::{box_plot, Series};
-//! let svg = box_plot("makespan vs itags-a0.5", "ratio - 1", &[
-//!     Series { name: "itags-a0".into(), values: vec![0.1, 0.4, 0.2] },
-//!     Series { name: "sequential".into(), values: vec![1.5, 2.0] },
-//! ]);
-//! assert!(svg.starts_with("<svg") && svg.contains("sequential"));
-//! ```
 
 use std::fmt::Write;
 
@@ -17,7 +8,11 @@ use super::{colour, escape};
 /// A named sample: one box or bar.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Series {
+    /// The label under the box or bar: an experiment configuration, e.g.
+    /// `itags-a0.5` or `sequential`.
     pub name: String,
+    /// The sample: every value for a box plot (non-finite ones, such as
+    /// unsolved runs, are left out), only the first for a bar chart.
     pub values: Vec<f64>,
 }
 
@@ -30,11 +25,6 @@ const BOTTOM: f64 = 70.0;
 
 /// Round tick values covering [lo, hi], about `n` of them: steps of 1, 2
 /// or 5 times a power of ten.
-///
-/// ```
-/// assert_eq!(itags::render::chart::ticks(0.0, 9.0, 5), vec![0.0, 2.0, 4.0, 6.0, 8.0, 10.0]);
-/// assert_eq!(itags::render::chart::ticks(-0.3, 1.2, 4), vec![-0.5, 0.0, 0.5, 1.0, 1.5]);
-/// ```
 pub fn ticks(lo: f64, hi: f64, n: usize) -> Vec<f64> {
     let (lo, hi) = if hi > lo {
         (lo, hi)
@@ -270,6 +260,31 @@ pub fn bar_chart(title: &str, y_label: &str, series: &[Series]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn ticks_are_round_and_cover_the_range() {
+        assert_eq!(ticks(0.0, 9.0, 5), vec![0.0, 2.0, 4.0, 6.0, 8.0, 10.0]);
+        assert_eq!(ticks(-0.3, 1.2, 4), vec![-0.5, 0.0, 0.5, 1.0, 1.5]);
+    }
+
+    #[test]
+    fn a_box_plot_names_every_series() {
+        let svg = box_plot(
+            "makespan vs itags-a0.5",
+            "ratio - 1",
+            &[
+                Series {
+                    name: "itags-a0".into(),
+                    values: vec![0.1, 0.4, 0.2],
+                },
+                Series {
+                    name: "sequential".into(),
+                    values: vec![1.5, 2.0],
+                },
+            ],
+        );
+        assert!(svg.starts_with("<svg") && svg.contains("sequential"));
+    }
 
     #[test]
     fn quartiles_match_numpy() {

@@ -11,7 +11,7 @@
 
 use std::fmt::Write;
 
-pub mod chart;
+pub(crate) mod chart;
 #[cfg(feature = "png")]
 mod png;
 #[cfg(feature = "png")]

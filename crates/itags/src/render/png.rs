@@ -13,8 +13,11 @@ use resvg::{tiny_skia, usvg};
 /// A rasterised picture.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Png {
+    /// The encoded PNG file, ready to write to disk.
     pub bytes: Vec<u8>,
+    /// Width in pixels: the SVG's width times the scale, rounded up.
     pub width: u32,
+    /// Height in pixels: the SVG's height times the scale, rounded up.
     pub height: u32,
     /// False when the machine has no font, so labels are missing (install
     /// any TrueType font, e.g. Debian's fonts-dejavu-core).
@@ -38,6 +41,10 @@ pub struct Rasteriser {
 }
 
 impl Rasteriser {
+    /// Loads the system's fonts (slow: it scans the font folders) and picks
+    /// the SVG's `sans-serif`: DejaVu Sans, Liberation Sans, Noto Sans,
+    /// Arial or Helvetica, the first of them installed, else the first
+    /// installed family by name.
     pub fn new() -> Rasteriser {
         let mut options = usvg::Options::default();
         let db = options.fontdb_mut();
