@@ -94,10 +94,12 @@ impl RobocupMapFile {
         })
     }
 
+    /// The map file's path, as given.
     pub fn path(&self) -> &Path {
         &self.path
     }
 
+    /// The factor its coordinates were multiplied by (1: as in the file).
     pub fn scale(&self) -> f64 {
         self.scale
     }
