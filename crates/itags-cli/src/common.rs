@@ -125,7 +125,7 @@ pub fn write_picture(
                 }
                 r
             });
-            let png = rasteriser.png(svg, scale)?;
+            let png = rasteriser.png(svg, scale).map_err(|e| e.to_string())?;
             std::fs::write(path, &png.bytes)
                 .map_err(|e| format!("cannot write {}: {e}", path.display()))
         }

@@ -15,7 +15,7 @@ pub fn schedule(
     seed: Option<u64>,
     output: Option<&std::path::Path>,
 ) -> ExitCode {
-    use itags::problem::read_allocation;
+    use itags::problem::{read_allocation, AllocationError};
     use itags::schedule::solution::allocation_solution;
     use itags::solution::Status;
     let Some(problem) = load(file) else {
@@ -27,7 +27,8 @@ pub fn schedule(
     };
     let alloc = match read_allocation(&problem, &text) {
         Ok(a) => a,
-        Err(errors) => return fail(errors.join("\n       ")),
+        Err(AllocationError::Names(errors)) => return fail(errors.join("\n       ")),
+        Err(e) => return fail(e.to_string()),
     };
     let (kind, seed) = motion_choice(&problem, planner, seed);
     let motion = Motion::new(&problem, kind, seed);

@@ -80,11 +80,34 @@ impl Allocation {
     }
 }
 
+/// Why an allocation file does not read as an allocation of its problem.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum AllocationError {
+    /// Not a JSON object from task names to lists of robot names.
+    #[error("allocation file: {0}")]
+    Json(String),
+    /// Names that are not the problem's, or a robot given twice to a task:
+    /// every one, in file order.
+    #[error("{}", .0.join("\n"))]
+    Names(Vec<String>),
+}
+
 /// Reads an allocation file: a JSON object from task name to robot names.
 /// Tasks not named get no robot. Every unknown name is reported.
-pub fn read_allocation(problem: &Problem, text: &str) -> Result<Allocation, Vec<String>> {
+///
+/// ```
+/// use itags::problem::{read_allocation, AllocationError, Problem, TaskId};
+/// let (p, _) = Problem::load(std::path::Path::new("../../examples/tiny.json")).unwrap();
+/// let task = &p.tasks()[0].name;
+/// let robot = &p.robots()[0].name;
+/// let a = read_allocation(&p, &format!("{{\"{task}\": [\"{robot}\"]}}")).unwrap();
+/// assert_eq!(a.coalition(TaskId(0)).count(), 1);
+/// let e = read_allocation(&p, r#"{"no-such-task": ["nobody"]}"#).unwrap_err();
+/// assert_eq!(e, AllocationError::Names(vec!["unknown task \"no-such-task\" in the allocation".into()]));
+/// ```
+pub fn read_allocation(problem: &Problem, text: &str) -> Result<Allocation, AllocationError> {
     let map: BTreeMap<String, Vec<String>> =
-        serde_json::from_str(text).map_err(|e| vec![format!("allocation file: {e}")])?;
+        serde_json::from_str(text).map_err(|e| AllocationError::Json(e.to_string()))?;
     let mut alloc = Allocation::for_problem(problem);
     let mut errors = Vec::new();
     for (task, robots) in &map {
@@ -110,6 +133,6 @@ pub fn read_allocation(problem: &Problem, text: &str) -> Result<Allocation, Vec<
     if errors.is_empty() {
         Ok(alloc)
     } else {
-        Err(errors)
+        Err(AllocationError::Names(errors))
     }
 }

@@ -35,7 +35,7 @@ mod validate;
 
 use std::path::{Path, PathBuf};
 
-pub use allocation::{read_allocation, Allocation};
+pub use allocation::{read_allocation, Allocation, AllocationError};
 pub use diagnostic::{render, Diagnostic, JsonPath, Location, Report, Severity};
 pub use file::{ProblemFile, PROBLEM_FORMAT};
 pub use json::to_pretty_json;

@@ -15,7 +15,7 @@ pub(crate) mod chart;
 #[cfg(feature = "png")]
 mod png;
 #[cfg(feature = "png")]
-pub use png::{png, Png, Rasteriser};
+pub use png::{png, Png, PngError, Rasteriser};
 
 use crate::geometry::{Point, Rect};
 use crate::problem::{Map, Problem};

@@ -72,19 +72,19 @@ impl Rasteriser {
     }
 
     /// Rasterises `svg` at `scale` pixels per SVG unit.
-    pub fn png(&self, svg: &str, scale: f32) -> Result<Png, String> {
+    pub fn png(&self, svg: &str, scale: f32) -> Result<Png, PngError> {
         if !(scale.is_finite() && scale > 0.0) {
-            return Err(format!("scale {scale} must be positive"));
+            return Err(PngError::Scale(scale));
         }
-        let tree = usvg::Tree::from_str(svg, &self.options)
-            .map_err(|e| format!("not a valid SVG: {e}"))?;
+        let tree =
+            usvg::Tree::from_str(svg, &self.options).map_err(|e| PngError::Svg(e.to_string()))?;
         let size = tree.size();
         let (width, height) = (
             (size.width() * scale).ceil() as u32,
             (size.height() * scale).ceil() as u32,
         );
-        let mut pixmap = tiny_skia::Pixmap::new(width, height)
-            .ok_or_else(|| format!("cannot make a {width} x {height} picture"))?;
+        let mut pixmap =
+            tiny_skia::Pixmap::new(width, height).ok_or(PngError::Size(width, height))?;
         resvg::render(
             &tree,
             tiny_skia::Transform::from_scale(scale, scale),
@@ -92,7 +92,7 @@ impl Rasteriser {
         );
         let bytes = pixmap
             .encode_png()
-            .map_err(|e| format!("cannot encode the PNG: {e}"))?;
+            .map_err(|e| PngError::Encode(e.to_string()))?;
         Ok(Png {
             bytes,
             width,
@@ -100,6 +100,23 @@ impl Rasteriser {
             has_fonts: self.has_fonts,
         })
     }
+}
+
+/// Why an SVG could not be rasterised.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum PngError {
+    /// The scale is not a positive number.
+    #[error("scale {0} must be positive")]
+    Scale(f32),
+    /// The text is not SVG that resvg reads.
+    #[error("not a valid SVG: {0}")]
+    Svg(String),
+    /// The picture would be empty or too large.
+    #[error("cannot make a {0} x {1} picture")]
+    Size(u32, u32),
+    /// The PNG encoder failed.
+    #[error("cannot encode the PNG: {0}")]
+    Encode(String),
 }
 
 impl Default for Rasteriser {
@@ -110,7 +127,7 @@ impl Default for Rasteriser {
 
 /// Rasterises one `svg` at `scale` pixels per SVG unit, with the system's
 /// fonts (for many pictures, keep a [`Rasteriser`]).
-pub fn png(svg: &str, scale: f32) -> Result<Png, String> {
+pub fn png(svg: &str, scale: f32) -> Result<Png, PngError> {
     Rasteriser::new().png(svg, scale)
 }
 
@@ -152,7 +169,7 @@ mod tests {
 
     #[test]
     fn bad_input_is_an_error() {
-        assert!(png("<svg", 1.0).unwrap_err().contains("not a valid SVG"));
+        assert!(matches!(png("<svg", 1.0), Err(PngError::Svg(_))));
         assert!(png(
             "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"4\" height=\"4\"/>",
             0.0
