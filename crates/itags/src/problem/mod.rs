@@ -29,6 +29,7 @@ mod locate;
 mod network;
 pub mod robocup;
 mod validate;
+mod write;
 
 use std::path::{Path, PathBuf};
 
@@ -312,7 +313,7 @@ impl Problem {
 
     /// The document that reads back as this problem.
     pub fn to_file(&self) -> ProblemFile {
-        validate::to_file(self)
+        write::to_file(self)
     }
 
     /// The problem as pretty-printed `itags-problem/1` JSON.

@@ -1,0 +1,408 @@
+//! The map: a map file or inline bounds, obstacles and regions; points
+//! checked against it; why a robot cannot stand somewhere.
+
+use std::path::{Path, PathBuf};
+
+use super::names::Names;
+use super::{item_name, root, Checker};
+use crate::geometry::{Point, Rect};
+use crate::problem::diagnostic::{closest, Diagnostic, JsonPath};
+use crate::problem::file::{BoundsSpec, MapObject, MapSpec};
+use crate::problem::{Blocked, Map, MapFileFormat, Obstacle, PolygonMap, Region, SpaceId};
+
+/// The map when it has no errors; the part of it sound enough to check
+/// points against; places that a map file defines.
+pub(super) type MapOutcome = (Option<Map>, Option<PolygonMap>, Vec<(String, Point)>);
+
+/// An inline map's obstacles and regions, each with whether its polygon and
+/// spaces are sound.
+type Areas = (Vec<(Obstacle, bool)>, Vec<(Region, bool)>);
+
+/// Checks a point is finite and, when the map has bounds, inside them.
+pub(super) fn check_point(
+    c: &mut Checker,
+    p: Point,
+    bounds: Option<Rect>,
+    path: &JsonPath,
+    item: &str,
+) -> bool {
+    if !p.is_finite() {
+        c.error(Diagnostic::error(path.clone(), "point is not finite").item(item));
+        return false;
+    }
+    if let Some(b) = bounds {
+        if !b.contains_disc(p, 0.0) {
+            c.error(
+                Diagnostic::error(
+                    path.clone(),
+                    format!("point {p} is outside the map bounds {} to {}", b.min, b.max),
+                )
+                .item(item)
+                .help("move the point inside map.bounds or enlarge the bounds"),
+            );
+            return false;
+        }
+    }
+    true
+}
+
+/// The map, when it has no errors, and the part of an inline map that is
+/// sound enough to check points against (valid bounds, valid obstacles and
+/// regions) even when other parts have errors.
+pub(super) fn map(c: &mut Checker, spec: &MapSpec, base: Option<&Path>) -> MapOutcome {
+    let o: &MapObject = match spec {
+        MapSpec::Open => return (Some(Map::Open), None, Vec::new()),
+        MapSpec::Object(o) => o,
+    };
+    match &o.file {
+        Some(file) => map_file(c, o, file, base),
+        None => inline_map(c, o),
+    }
+}
+
+/// A map that refers to a map file: the file loaded, its buildings as
+/// obstacles and its roads as regions of the ground space.
+fn map_file(c: &mut Checker, o: &MapObject, file: &str, base: Option<&Path>) -> MapOutcome {
+    let path = root().key("map");
+    let Some((format, resolved, scale)) = map_file_source(c, o, file, base) else {
+        return (None, None, Vec::new());
+    };
+    let loaded = match format {
+        MapFileFormat::RobocupGml => crate::problem::robocup::load(&resolved, scale),
+    };
+    let m = match loaded {
+        Ok(m) => m,
+        Err(e) => {
+            c.error(
+                Diagnostic::error(path.key("file"), format!("cannot load the map: {e}"))
+                    .help("fix the map file or refer to another one"),
+            );
+            return (None, None, Vec::new());
+        }
+    };
+    let ground = c.space("ground");
+    let geometry = PolygonMap {
+        bounds: m.bounds,
+        obstacles: m
+            .buildings
+            .into_iter()
+            .map(|b| Obstacle {
+                name: Some(format!("building-{}", b.id)),
+                polygon: b.polygon,
+                blocks: vec![ground],
+            })
+            .collect(),
+        regions: m
+            .roads
+            .into_iter()
+            .map(|r| Region {
+                name: Some(format!("road-{}", r.id)),
+                polygon: r.polygon,
+                spaces: vec![ground],
+            })
+            .collect(),
+    };
+    let map = Map::File {
+        file: file.to_string(),
+        path: resolved,
+        format,
+        scale: o.scale,
+        geometry: geometry.clone(),
+    };
+    (Some(map), Some(geometry), m.places)
+}
+
+/// Checks how a map file is referred to: alone, with a known format and a
+/// positive scale, and existing. Returns the format, the resolved path and
+/// the scale when all is well.
+fn map_file_source(
+    c: &mut Checker,
+    o: &MapObject,
+    file: &str,
+    base: Option<&Path>,
+) -> Option<(MapFileFormat, PathBuf, f64)> {
+    let path = root().key("map");
+    let mut ok = true;
+    if o.bounds.is_some() || !o.obstacles.is_empty() || !o.regions.is_empty() {
+        c.error(
+            Diagnostic::error(
+                path.key("file"),
+                "a map file cannot be combined with bounds, obstacles or regions",
+            )
+            .help("either reference a map file or describe the map inline"),
+        );
+        ok = false;
+    }
+    let format = match o.format.as_deref() {
+        Some("robocup-gml") => Some(MapFileFormat::RobocupGml),
+        Some(other) => {
+            c.error(
+                Diagnostic::error(
+                    path.key("format"),
+                    format!("unknown map format \"{other}\""),
+                )
+                .help(format!(
+                    "known map formats: {}",
+                    MapFileFormat::NAMES.join(", ")
+                )),
+            );
+            None
+        }
+        None => {
+            c.error(
+                Diagnostic::error(path.clone(), "map file without \"format\"")
+                    .help("add \"format\": \"robocup-gml\""),
+            );
+            None
+        }
+    };
+    let scale = o.scale.unwrap_or(1.0);
+    if !(scale.is_finite() && scale > 0.0) {
+        c.error(
+            Diagnostic::error(
+                path.key("scale"),
+                format!("scale is {scale}; it must be greater than 0"),
+            )
+            .help("scale multiplies the map file's coordinates, e.g. 0.001 for millimetres"),
+        );
+        ok = false;
+    }
+    let resolved = base.map_or_else(|| Path::new(file).to_path_buf(), |b| b.join(file));
+    if !resolved.is_file() {
+        c.error(
+            Diagnostic::error(
+                path.key("file"),
+                format!("map file {} does not exist", resolved.display()),
+            )
+            .help("paths are relative to the problem file's folder"),
+        );
+        ok = false;
+    }
+    let format = format.filter(|_| ok)?;
+    Some((format, resolved, scale))
+}
+
+/// A map given inline: bounds, obstacles and regions.
+fn inline_map(c: &mut Checker, o: &MapObject) -> MapOutcome {
+    let path = root().key("map");
+    if o.format.is_some() {
+        c.error(
+            Diagnostic::error(path.key("format"), "\"format\" given without \"file\"")
+                .help("add the map \"file\", or remove \"format\""),
+        );
+    }
+    let Some(b) = &o.bounds else {
+        c.error(
+            Diagnostic::error(path, "map has no \"bounds\"").help(
+                "add \"bounds\": {\"min\": [x, y], \"max\": [x, y]}, or use \"map\": \"open\"",
+            ),
+        );
+        return (None, None, Vec::new());
+    };
+    let bounds_ok =
+        b.min.is_finite() && b.max.is_finite() && b.min.x < b.max.x && b.min.y < b.max.y;
+    if !bounds_ok {
+        c.error(
+            Diagnostic::error(
+                path.key("bounds"),
+                format!("bounds {} to {} are empty or not finite", b.min, b.max),
+            )
+            .help("min must be smaller than max in both x and y"),
+        );
+    }
+    let (obstacles, regions) = areas(c, o, &path);
+    inline_outcome(b, bounds_ok, obstacles, regions)
+}
+
+/// Checks the obstacles and regions of an inline map, then their names.
+/// Each comes with whether its polygon and spaces are sound.
+fn areas(c: &mut Checker, o: &MapObject, path: &JsonPath) -> Areas {
+    let obstacles: Vec<(Obstacle, bool)> = o
+        .obstacles
+        .iter()
+        .enumerate()
+        .map(|(i, ob)| {
+            let (polygon, blocks, sound) =
+                area(c, path, "obstacles", i, &ob.name, &ob.polygon, &ob.blocks);
+            let name = ob.name.clone();
+            (
+                Obstacle {
+                    name,
+                    polygon,
+                    blocks,
+                },
+                sound,
+            )
+        })
+        .collect();
+    let regions: Vec<(Region, bool)> = o
+        .regions
+        .iter()
+        .enumerate()
+        .map(|(i, rg)| {
+            let (polygon, spaces, sound) =
+                area(c, path, "regions", i, &rg.name, &rg.polygon, &rg.spaces);
+            let name = rg.name.clone();
+            (
+                Region {
+                    name,
+                    polygon,
+                    spaces,
+                },
+                sound,
+            )
+        })
+        .collect();
+    for (key, kind, names) in [
+        (
+            "obstacles",
+            "obstacle",
+            o.obstacles
+                .iter()
+                .map(|x| x.name.as_deref())
+                .collect::<Vec<_>>(),
+        ),
+        (
+            "regions",
+            "region",
+            o.regions.iter().map(|x| x.name.as_deref()).collect(),
+        ),
+    ] {
+        let named = names
+            .iter()
+            .enumerate()
+            .filter_map(|(i, n)| Some((path.key(key).index(i).key("name"), (*n)?)));
+        Names::build(kind, named, &mut c.diags);
+    }
+    (obstacles, regions)
+}
+
+/// The outcome of an inline map with bounds: the map when all is sound,
+/// else the sound part when the bounds are.
+fn inline_outcome(
+    b: &BoundsSpec,
+    bounds_ok: bool,
+    obstacles: Vec<(Obstacle, bool)>,
+    regions: Vec<(Region, bool)>,
+) -> MapOutcome {
+    let ok = bounds_ok && obstacles.iter().all(|(_, s)| *s) && regions.iter().all(|(_, s)| *s);
+    let all_regions_sound = regions.iter().all(|(_, s)| *s);
+    let sound_obstacles: Vec<Obstacle> = obstacles
+        .iter()
+        .filter(|(_, s)| *s)
+        .map(|(o, _)| o.clone())
+        .collect();
+    let obstacles: Vec<Obstacle> = obstacles.into_iter().map(|(o, _)| o).collect();
+    let regions: Vec<Region> = regions.into_iter().map(|(r, _)| r).collect();
+    let full = PolygonMap {
+        bounds: Rect {
+            min: b.min,
+            max: b.max,
+        },
+        obstacles,
+        regions,
+    };
+    if ok {
+        return (Some(Map::Polygons(full.clone())), Some(full), Vec::new());
+    }
+    let checkable = bounds_ok.then(|| PolygonMap {
+        bounds: full.bounds,
+        obstacles: sound_obstacles,
+        // Without a broken region, sound points could look outside every
+        // region; check regions only when all are sound.
+        regions: if all_regions_sound {
+            full.regions.clone()
+        } else {
+            Vec::new()
+        },
+    });
+    (None, checkable, Vec::new())
+}
+
+/// Checks one obstacle or region (`key` is `"obstacles"` or `"regions"`):
+/// its polygon, its list of spaces and, with the others, its name. Returns
+/// the polygon, the spaces and whether both are sound.
+fn area(
+    c: &mut Checker,
+    map: &JsonPath,
+    key: &'static str,
+    i: usize,
+    name: &Option<String>,
+    polygon: &[Point],
+    spaces: &[String],
+) -> (Vec<Point>, Vec<SpaceId>, bool) {
+    let (kind, spaces_key) = match key {
+        "obstacles" => ("obstacle", "blocks"),
+        _ => ("region", "spaces"),
+    };
+    let path = map.key(key).index(i);
+    let item = name
+        .as_ref()
+        .map_or_else(|| format!("{kind} {i}"), |n| item_name(kind, n));
+    let polygon_ok = c.polygon(polygon, path.clone(), &item);
+    let spaces = spaces_list(c, spaces, path.key(spaces_key), &item, spaces_key);
+    let sound = polygon_ok && spaces.is_some();
+    (polygon.to_vec(), spaces.unwrap_or_default(), sound)
+}
+
+/// The spaces an obstacle blocks or a region belongs to; a space no species
+/// moves in is allowed but warned about.
+fn spaces_list(
+    c: &mut Checker,
+    names: &[String],
+    path: JsonPath,
+    item: &str,
+    key: &str,
+) -> Option<Vec<SpaceId>> {
+    if names.is_empty() {
+        c.error(
+            Diagnostic::error(path, format!("\"{key}\" is empty"))
+                .item(item)
+                .help("name at least one space, e.g. [\"ground\"]"),
+        );
+        return None;
+    }
+    let species_spaces: Vec<&str> = c.file.species.iter().map(|s| s.space.as_str()).collect();
+    let mut out = Vec::new();
+    for (k, name) in names.iter().enumerate() {
+        if !species_spaces.contains(&name.as_str()) {
+            let mut d = Diagnostic::warning(
+                path.index(k),
+                format!("no species moves in space \"{name}\""),
+            )
+            .item(item);
+            if let Some(s) = closest(name, species_spaces.iter().copied()) {
+                d = d.help(format!("did you mean \"{s}\"?"));
+            }
+            c.diags.push(d);
+        }
+        let id = c.space(name);
+        if !out.contains(&id) {
+            out.push(id);
+        }
+    }
+    Some(out)
+}
+
+/// Why a robot of `radius` moving in `space` cannot stand where `b` says, in words.
+pub(super) fn blocked_reason(map: &PolygonMap, b: Blocked, radius: f64, space: &str) -> String {
+    match b {
+        Blocked::OutsideBounds if radius > 0.0 => {
+            format!("a disc of radius {radius} there leaves the map bounds")
+        }
+        Blocked::OutsideBounds => "it is outside the map bounds".to_string(),
+        Blocked::Obstacle(i) => {
+            let o = &map.obstacles[i];
+            let name = o
+                .name
+                .as_ref()
+                .map_or_else(|| format!("obstacle {i}"), |n| format!("obstacle \"{n}\""));
+            if radius > 0.0 {
+                format!("it is inside or within radius {radius} of {name}, which blocks {space}")
+            } else {
+                format!("it is inside {name}, which blocks {space}")
+            }
+        }
+        Blocked::OutsideRegions => format!("it is outside every region of space {space}"),
+    }
+}
