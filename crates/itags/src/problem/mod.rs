@@ -32,6 +32,7 @@ pub mod robocup;
 mod solver;
 pub mod traits;
 mod validate;
+mod write;
 
 use std::path::{Path, PathBuf};
 
@@ -377,7 +378,7 @@ impl Problem {
 
     /// The document that reads back as this problem.
     pub fn to_file(&self) -> ProblemFile {
-        validate::to_file(self)
+        write::to_file(self)
     }
 
     /// The problem as pretty-printed `itags-problem/1` JSON.
