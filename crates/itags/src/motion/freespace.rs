@@ -21,8 +21,52 @@ use crate::geometry::{
     segments_cross, Point, Rect, LENGTH_EPS,
 };
 
-/// Clearances within this of the radius count as enough.
-pub const CLEARANCE_TOLERANCE: f64 = 1e-9;
+/// How far (map units) a clearance may fall short of the radius and still
+/// count as enough: the planner's slack. Much tighter than the verifier's
+/// `VERIFIER_CLEARANCE_SLACK` (1e-7), so that the paths planned here pass
+/// the independent check there.
+pub const PLANNER_CLEARANCE_SLACK: f64 = 1e-9;
+
+/// Angles (radians) within this of each other count as equal: wall
+/// directions at a vertex, and a direction on the edge of a free sector.
+const ANGLE_TOLERANCE: f64 = 1e-9;
+
+/// A path going on from a corner counts as straight on when the sine of its
+/// turn there is at most this (relative to both legs' lengths).
+const STRAIGHT_ON_TOLERANCE: f64 = 1e-12;
+
+/// Pieces of a segment no longer than this fraction of it (a parameter in
+/// [0, 1], not a length) are skipped as too short to matter.
+const MIN_PIECE_FRACTION: f64 = 1e-12;
+
+/// A point robot's segment: how far the two seam probes lie beside the
+/// middle of each piece between wall touches, as a fraction of the piece's
+/// length (then capped at [`SEAM_PROBE_MAX`]).
+const SEAM_PROBE_FRACTION: f64 = 1e-3;
+
+/// The farthest (map units) a seam probe goes from the segment.
+const SEAM_PROBE_MAX: f64 = 1e-7;
+
+/// The probe that tells whether a sector at a wall vertex is free lies this
+/// fraction of the shortest wall there from the vertex (then capped at
+/// [`CORNER_PROBE_MAX`]).
+const CORNER_PROBE_FRACTION: f64 = 1e-3;
+
+/// The farthest (map units) the corner probe goes from the vertex.
+const CORNER_PROBE_MAX: f64 = 1e-4;
+
+/// Corner nodes of a disc sit this much beyond the mitre offset, both
+/// relatively and in map units, so that rounding cannot put them within the
+/// radius of the walls they turn around.
+const CORNER_OFFSET_SLACK: f64 = 1e-9;
+
+/// The probes beside a region edge, which tell whether the union of the
+/// regions lies on one side of it only, lie this fraction of the edge's
+/// length from it (then capped at [`EDGE_PROBE_MAX`]).
+const EDGE_PROBE_FRACTION: f64 = 1e-6;
+
+/// The farthest (map units) an edge probe goes from its edge.
+const EDGE_PROBE_MAX: f64 = 1e-6;
 
 /// A segment with an index, as stored in the R-tree.
 #[derive(Clone, Copy, Debug)]
@@ -132,12 +176,10 @@ impl Corner {
         move |after: Point| {
             let d2 = after.minus(at);
             let turn = d1.x * d2.y - d1.y * d2.x;
-            turn.abs() <= 1e-12 * len1 * d2.dot(d2).sqrt() || (turn > 0.0) == left
+            turn.abs() <= STRAIGHT_ON_TOLERANCE * len1 * d2.dot(d2).sqrt() || (turn > 0.0) == left
         }
     }
 }
-
-const ANGLE_TOLERANCE: f64 = 1e-9;
 
 /// Why a point is not free.
 #[derive(Clone, Debug, PartialEq)]
@@ -326,7 +368,7 @@ impl FreeSpace {
         self.centre(p)?;
         if self.radius > 0.0 {
             let clearance = self.clearance(p);
-            if clearance < self.radius - CLEARANCE_TOLERANCE {
+            if clearance < self.radius - PLANNER_CLEARANCE_SLACK {
                 return Err(NotFree::TooClose { clearance });
             }
         }
@@ -352,7 +394,7 @@ impl FreeSpace {
         if self.radius > 0.0 {
             // The disc never comes within r of a wall, and its start is free,
             // so it never crosses into blocked space.
-            let limit = self.radius - CLEARANCE_TOLERANCE;
+            let limit = self.radius - PLANNER_CLEARANCE_SLACK;
             let near = NearSegment {
                 a,
                 b,
@@ -385,20 +427,22 @@ impl FreeSpace {
         cuts.dedup();
         let len = a.distance(b);
         let normal = Point::new(-(b.y - a.y) / len, (b.x - a.x) / len);
-        cuts.windows(2).filter(|w| w[1] - w[0] > 1e-12).all(|w| {
-            // A piece along walls must have free space on one side at least:
-            // the seam between two touching obstacles is blocked.
-            let m = lerp(a, b, (w[0] + w[1]) / 2.0);
-            let eps = ((w[1] - w[0]) * len * 1e-3).min(1e-7);
-            let side = |s: f64| {
-                self.centre(Point::new(
-                    m.x + s * eps * normal.x,
-                    m.y + s * eps * normal.y,
-                ))
-                .is_ok()
-            };
-            self.centre(m).is_ok() && (side(1.0) || side(-1.0))
-        })
+        cuts.windows(2)
+            .filter(|w| w[1] - w[0] > MIN_PIECE_FRACTION)
+            .all(|w| {
+                // A piece along walls must have free space on one side at least:
+                // the seam between two touching obstacles is blocked.
+                let m = lerp(a, b, (w[0] + w[1]) / 2.0);
+                let eps = ((w[1] - w[0]) * len * SEAM_PROBE_FRACTION).min(SEAM_PROBE_MAX);
+                let side = |s: f64| {
+                    self.centre(Point::new(
+                        m.x + s * eps * normal.x,
+                        m.y + s * eps * normal.y,
+                    ))
+                    .is_ok()
+                };
+                self.centre(m).is_ok() && (side(1.0) || side(-1.0))
+            })
     }
 
     /// Whether every segment of the polyline is free.
@@ -435,7 +479,7 @@ impl FreeSpace {
             dirs.sort_by(|x, y| x.0.total_cmp(&y.0));
             dirs.dedup_by(|x, y| (x.0 - y.0).abs() < ANGLE_TOLERANCE);
             let shortest = dirs.iter().map(|d| d.1).fold(f64::INFINITY, f64::min);
-            let probe = (shortest * 1e-3).min(1e-4);
+            let probe = (shortest * CORNER_PROBE_FRACTION).min(CORNER_PROBE_MAX);
             let n = dirs.len();
             for i in 0..n {
                 let start = dirs[i].0;
@@ -472,7 +516,7 @@ impl FreeSpace {
         }
         let m = (turn / std::f64::consts::FRAC_PI_2).ceil().max(1.0) as usize;
         let half = turn / (2.0 * m as f64);
-        let d = self.radius / half.cos() * (1.0 + 1e-9) + 1e-9;
+        let d = self.radius / half.cos() * (1.0 + CORNER_OFFSET_SLACK) + CORNER_OFFSET_SLACK;
         (0..m)
             .map(|k| {
                 let normal = start + std::f64::consts::FRAC_PI_2 + (2 * k + 1) as f64 * half;
@@ -539,7 +583,7 @@ fn union_boundary(rings: &[Vec<Point>]) -> Vec<(Point, Point)> {
         }
         cuts.sort_by(f64::total_cmp);
         cuts.dedup();
-        let eps = (len * 1e-6).min(1e-6);
+        let eps = (len * EDGE_PROBE_FRACTION).min(EDGE_PROBE_MAX);
         let normal = Point::new(-(b.y - a.y) / len, (b.x - a.x) / len);
         for w in cuts.windows(2) {
             if (w[1] - w[0]) * len <= LENGTH_EPS {
