@@ -207,11 +207,11 @@ pub struct SolverSpec {
     /// Default 0.5.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub alpha: Option<f64>,
-    /// `solver.algorithm`: one of [`super::ALGORITHMS`] (`itags`,
+    /// `solver.algorithm`: one of [`super::Algorithm`] (`itags`,
     /// `sequential` for ITAGS_S, or a baseline); default `itags`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub algorithm: Option<String>,
-    /// `solver.planner`: the motion planner, one of [`super::PLANNERS`];
+    /// `solver.planner`: the motion planner, one of [`super::PlannerKind`];
     /// default `visibility`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub planner: Option<String>,

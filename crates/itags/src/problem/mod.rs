@@ -42,7 +42,7 @@ pub use file::{ProblemFile, PROBLEM_FORMAT};
 pub use json::to_pretty_json;
 pub use network::TaskNetwork;
 pub use solver::{Algorithm, PlannerKind, SolverDefaults};
-pub use validate::{ALGORITHMS, PLANNERS, TRAIT_TOLERANCE};
+pub use validate::TRAIT_TOLERANCE;
 
 use crate::geometry::{disc_hits_ring, ring_contains, Point, Rect};
 
@@ -287,22 +287,33 @@ impl PolygonMap {
     }
 }
 
-/// The supported formats of external map files.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// The supported formats of external map files (`map.format`).
+#[derive(
+    Clone,
+    Copy,
+    Debug,
+    PartialEq,
+    Eq,
+    strum::Display,
+    strum::EnumIter,
+    strum::EnumString,
+    strum::IntoStaticStr,
+)]
+#[strum(parse_err_ty = crate::names::UnknownName, parse_err_fn = unknown_map_format)]
 pub enum MapFileFormat {
     /// A RoboCup Rescue simulation map (GML), with its scenario beside it.
+    #[strum(serialize = "robocup-gml")]
     RobocupGml,
 }
 
-impl MapFileFormat {
-    /// Every format's name, as `map.format` takes it.
-    pub const NAMES: &'static [&'static str] = &["robocup-gml"];
+fn unknown_map_format(s: &str) -> crate::names::UnknownName {
+    crate::names::unknown::<MapFileFormat>("map format", s)
+}
 
+impl MapFileFormat {
     /// The name in files (`map.format`).
     pub fn name(self) -> &'static str {
-        match self {
-            MapFileFormat::RobocupGml => "robocup-gml",
-        }
+        self.into()
     }
 }
 
@@ -355,7 +366,7 @@ pub type Validated = (Problem, Vec<Diagnostic>);
 
 impl Problem {
     /// Reads and validates a problem from JSON text. `base` is the folder
-    /// that relative map paths are resolved against (`None`: not checked).
+    /// that relative map paths are resolved against (`None`: the current folder).
     pub fn parse(text: &str, base: Option<&Path>) -> Result<Validated, Report> {
         validate::parse(text, base)
     }

@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 use super::names::Names;
 use super::{item_name, root, Checker};
 use crate::geometry::{Point, Rect};
+use crate::names::UnknownName;
 use crate::problem::diagnostic::{closest, Diagnostic, JsonPath};
 use crate::problem::file::{BoundsSpec, MapObject, MapSpec};
 use crate::problem::{Blocked, Map, MapFileFormat, Obstacle, PolygonMap, Region, SpaceId};
@@ -133,18 +134,15 @@ fn map_file_source(
         );
         ok = false;
     }
-    let format = match o.format.as_deref() {
-        Some("robocup-gml") => Some(MapFileFormat::RobocupGml),
-        Some(other) => {
+    let format = match o.format.as_deref().map(str::parse::<MapFileFormat>) {
+        Some(Ok(format)) => Some(format),
+        Some(Err(UnknownName { given, known, .. })) => {
             c.error(
                 Diagnostic::error(
                     path.key("format"),
-                    format!("unknown map format \"{other}\""),
+                    format!("unknown map format \"{given}\""),
                 )
-                .help(format!(
-                    "known map formats: {}",
-                    MapFileFormat::NAMES.join(", ")
-                )),
+                .help(format!("known map formats: {}", known.join(", "))),
             );
             None
         }

@@ -32,8 +32,6 @@ use super::{
 };
 use crate::geometry::{check_ring, Point, RingDefect};
 
-pub use self::solver::{ALGORITHMS, PLANNERS};
-
 /// Relative tolerance when comparing trait sums with requirements.
 pub const TRAIT_TOLERANCE: f64 = 1e-9;
 

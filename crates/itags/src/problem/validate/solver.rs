@@ -2,13 +2,10 @@
 //! limits.
 
 use super::{root, Checker};
+use crate::names::UnknownName;
 use crate::problem::diagnostic::Diagnostic;
 use crate::problem::file::SolverSpec;
-
-/// Algorithms a problem's `solver` options may name.
-pub const ALGORITHMS: &[&str] = &["itags", "sequential", "cfla", "cfla2", "ccf"];
-/// Motion planners a problem's `solver` options may name.
-pub const PLANNERS: &[&str] = &["lazy-prm", "visibility", "straight"];
+use crate::problem::{Algorithm, PlannerKind};
 
 /// Checks the `solver` options a problem file carries.
 pub(super) fn solver(c: &mut Checker, s: &SolverSpec) {
@@ -24,17 +21,28 @@ pub(super) fn solver(c: &mut Checker, s: &SolverSpec) {
             );
         }
     }
-    for (key, value, known) in [
-        ("algorithm", &s.algorithm, ALGORITHMS),
-        ("planner", &s.planner, PLANNERS),
-    ] {
-        if let Some(v) = value {
-            if !known.contains(&v.as_str()) {
-                c.error(
-                    Diagnostic::error(path.key(key), format!("unknown {key} \"{v}\""))
-                        .help(format!("known: {}", known.join(", "))),
-                );
-            }
+    // Parsed with the types every later layer uses, so the names accepted
+    // here are exactly those the solver knows.
+    let unknown = [
+        (
+            "algorithm",
+            s.algorithm
+                .as_deref()
+                .map(|a| a.parse::<Algorithm>().map(drop)),
+        ),
+        (
+            "planner",
+            s.planner
+                .as_deref()
+                .map(|p| p.parse::<PlannerKind>().map(drop)),
+        ),
+    ];
+    for (key, parsed) in unknown {
+        if let Some(Err(UnknownName { given, known, .. })) = parsed {
+            c.error(
+                Diagnostic::error(path.key(key), format!("unknown {key} \"{given}\""))
+                    .help(format!("known: {}", known.join(", "))),
+            );
         }
     }
     if let Some(t) = s.time_limit {
