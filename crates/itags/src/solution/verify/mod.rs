@@ -57,85 +57,74 @@ pub const TIME_TOLERANCE: f64 = 1e-6;
 /// accepts is not rejected here over rounding.
 pub const VERIFIER_CLEARANCE_SLACK: f64 = 1e-7;
 
-/// The rules a solution must keep; each violation names one.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+/// The rules a solution must keep; each violation names one. Declared in
+/// the order the verifier's checks begin (violations of one rule may be
+/// found among another's checks).
+#[derive(
+    Clone,
+    Copy,
+    Debug,
+    PartialEq,
+    Eq,
+    Hash,
+    PartialOrd,
+    Ord,
+    strum::Display,
+    strum::EnumIter,
+    strum::IntoStaticStr,
+)]
 pub enum Rule {
     /// The document itself: format tag, problem name, status, missing keys,
     /// numbers that are not finite.
+    #[strum(serialize = "format")]
     Format,
     /// Tasks and robots named in `allocation`, `tasks` and `robots`.
+    #[strum(serialize = "allocation")]
     Allocation,
     /// Every coalition reaches its task's trait requirements.
+    #[strum(serialize = "traits")]
     Traits,
     /// Every member has arrived at the task's `from` by its start.
+    #[strum(serialize = "arrival")]
     Arrival,
     /// Execution paths: one per member, from the task's `from` to its `to`.
+    #[strum(serialize = "execution")]
     Execution,
     /// A task ends no earlier than start + execution + duration.
+    #[strum(serialize = "task-end")]
     TaskEnd,
     /// A milestone without robots takes exactly its duration.
+    #[strum(serialize = "milestone")]
     Milestone,
     /// A robot's tasks do not overlap in time.
+    #[strum(serialize = "one-task-at-a-time")]
     OneTaskAtATime,
     /// A robot's legs: one before each of its tasks, in order, each from
     /// where the robot was to the task's `from`, departing after the
     /// previous task ends.
+    #[strum(serialize = "legs")]
     Legs,
     /// No leg is faster than the robot's speed allows.
+    #[strum(serialize = "travel")]
     Travel,
     /// Precedence pairs: b starts after a ends.
+    #[strum(serialize = "precedence")]
     Precedence,
     /// Mutex pairs: the two intervals do not overlap.
+    #[strum(serialize = "mutex")]
     Mutex,
     /// Every path lies in its robot's free space.
+    #[strum(serialize = "path")]
     Path,
     /// The makespan is the last end.
+    #[strum(serialize = "makespan")]
     Makespan,
 }
 
 impl Rule {
-    /// Every rule, in the order the verifier checks them.
-    pub const ALL: [Rule; 14] = [
-        Rule::Format,
-        Rule::Allocation,
-        Rule::Traits,
-        Rule::Arrival,
-        Rule::Execution,
-        Rule::TaskEnd,
-        Rule::Milestone,
-        Rule::OneTaskAtATime,
-        Rule::Legs,
-        Rule::Travel,
-        Rule::Precedence,
-        Rule::Mutex,
-        Rule::Path,
-        Rule::Makespan,
-    ];
-
     /// The rule's name in messages (`one-task-at-a-time`, ...).
     pub fn name(self) -> &'static str {
-        match self {
-            Rule::Format => "format",
-            Rule::Allocation => "allocation",
-            Rule::Traits => "traits",
-            Rule::Arrival => "arrival",
-            Rule::Execution => "execution",
-            Rule::TaskEnd => "task-end",
-            Rule::Milestone => "milestone",
-            Rule::OneTaskAtATime => "one-task-at-a-time",
-            Rule::Legs => "legs",
-            Rule::Travel => "travel",
-            Rule::Precedence => "precedence",
-            Rule::Mutex => "mutex",
-            Rule::Path => "path",
-            Rule::Makespan => "makespan",
-        }
-    }
-}
-
-impl fmt::Display for Rule {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
+        self.into()
     }
 }
 
@@ -183,19 +172,23 @@ pub fn verify(problem: &Problem, solution: &SolutionFile) -> Vec<Violation> {
 }
 
 /// The [`Rule::Path`] check alone: whether a robot of `species` may follow
-/// `path` (a single point: may stand there). `Err` says which segment and
-/// why, with the obstacle, region or bounds and the point.
-pub fn check_path(problem: &Problem, species: SpeciesId, path: &[Point]) -> Result<(), String> {
+/// `path` (a single point: may stand there). The violation says which
+/// segment and why, with the obstacle, region or bounds and the point.
+pub fn check_path(problem: &Problem, species: SpeciesId, path: &[Point]) -> Result<(), Violation> {
+    let violation = |message: String| Violation {
+        rule: Rule::Path,
+        message,
+    };
     if path.is_empty() {
-        return Err("the path is empty".to_string());
+        return Err(violation("the path is empty".to_string()));
     }
     if let Some(p) = path.iter().find(|p| !p.is_finite()) {
-        return Err(format!("point {} is not finite", pt(*p)));
+        return Err(violation(format!("point {} is not finite", pt(*p))));
     }
     let s = &problem.species()[species.index()];
     match SpaceCheck::new(problem, s.space, s.radius).check_path(path) {
         None => Ok(()),
-        Some((why, more)) => Err(format!("{why}{}", more_segments(more))),
+        Some((why, more)) => Err(violation(format!("{why}{}", more_segments(more)))),
     }
 }
 
