@@ -66,8 +66,8 @@ use rand_pcg::Pcg64Mcg;
 
 use super::build::{draw_units, problem_file, sizes, species, task, team, uniform, Parts};
 use super::map_kind::MapKind;
-use super::sites::{layout, SiteKind};
-use crate::problem::file::{ProblemFile, RobotSpec, SpeciesSpec};
+use super::sites::{layout, Layout, SiteKind};
+use crate::problem::file::{ProblemFile, RobotSpec, SpeciesSpec, TaskSpec};
 
 /// Sizes of a generated problem and its map.
 #[derive(Clone, Debug, PartialEq)]
@@ -173,131 +173,23 @@ impl Emergency {
         let mut rng = Pcg64Mcg::seed_from_u64(seed);
         let (n_robots, target) = sizes(&mut rng, &self.robots, &self.tasks);
         let units = draw_units(&mut rng, target, &UNIT_SIZES, &[BUILDING, FIRE, RESCUE]);
-        let sites: Vec<(SiteKind, String)> = units
-            .iter()
-            .enumerate()
-            .map(|(i, &kind)| match kind {
-                TREAT | RESCUE => (SiteKind::Survivor, format!("survivor-{i}")),
-                MEDICINE => (SiteKind::Ground, format!("shelter-{i}")),
-                AIRDROP => (SiteKind::Roof, format!("roof-{i}")),
-                FIRE => (SiteKind::Fire, format!("fire-{i}")),
-                _ => (SiteKind::Ground, format!("damaged-{i}")),
-            })
-            .collect();
+        let sites = unit_sites(&units);
         let hospitals = (1 + units.len() / 8).min(3);
         let layout = layout(&self.map, seed, "depot", hospitals, &sites, GROUND_RADIUS);
-        let species: Vec<SpeciesSpec> = SPECIES
-            .iter()
-            .map(|&(name, space, speed, radius, traits)| {
-                species(name, speed, radius, space, traits)
-            })
-            .collect();
+        let species = species_table();
         let robots = team(&mut rng, n_robots, &FIRST_TEAM, &species, &layout.starts);
         let cap = Capacity::of(&robots, &species);
 
-        let depot = layout.depot.as_str();
-        let mut tasks = Vec::new();
-        let mut precedence = Vec::new();
-        let mut mutex = Vec::new();
+        let mut unit_tasks = UnitTasks::new(&cap, &layout);
         for (i, &kind) in units.iter().enumerate() {
-            let site = layout.sites[i].as_str();
-            // Requirements on the ground, drawn and capped.
-            let need =
-                |rng: &mut Pcg64Mcg, t: &str, lo: f64, hi: f64| cap.ground(t, uniform(rng, lo, hi));
-            match kind {
-                TREAT => {
-                    let medical = need(&mut rng, "medical", 1.0, 2.0);
-                    tasks.push(task(
-                        format!("treat-{i}"),
-                        600.0,
-                        &[("medical", medical)],
-                        site,
-                        site,
-                    ));
-                }
-                MEDICINE => {
-                    let payload = need(&mut rng, "payload", 0.5, 2.0);
-                    tasks.push(task(
-                        format!("medicine-{i}"),
-                        300.0,
-                        &[("payload", payload)],
-                        depot,
-                        site,
-                    ));
-                }
-                AIRDROP => {
-                    let payload = cap.air("payload", uniform(&mut rng, 0.2, 0.5));
-                    tasks.push(task(
-                        format!("airdrop-{i}"),
-                        60.0,
-                        &[("payload", payload)],
-                        depot,
-                        site,
-                    ));
-                }
-                RESCUE => {
-                    let stabilise = need(&mut rng, "medical", 0.5, 1.5);
-                    let carry = need(&mut rng, "payload", 0.5, 1.0);
-                    let hospital = &layout.hospitals[rng.gen_range(0..layout.hospitals.len())];
-                    let names = (format!("stabilise-{i}"), format!("carry-{i}"));
-                    tasks.push(task(
-                        names.0.clone(),
-                        300.0,
-                        &[("medical", stabilise)],
-                        site,
-                        site,
-                    ));
-                    tasks.push(task(
-                        names.1.clone(),
-                        300.0,
-                        &[("medical", cap.ground("medical", 1.0)), ("payload", carry)],
-                        site,
-                        hospital,
-                    ));
-                    precedence.push(names);
-                }
-                FIRE => {
-                    let large = rng.gen_bool(LARGE_FIRE);
-                    let (water, duration) = if large {
-                        (need(&mut rng, "water", 5.0, 8.0), 1800.0)
-                    } else {
-                        (need(&mut rng, "water", 2.0, 4.0), 900.0)
-                    };
-                    let names = (format!("extinguish-{i}"), format!("inspect-{i}"));
-                    let survey = [("survey", cap.ground("survey", 1.0))];
-                    tasks.push(task(
-                        names.0.clone(),
-                        duration,
-                        &[("water", water)],
-                        site,
-                        site,
-                    ));
-                    tasks.push(task(names.1.clone(), 120.0, &survey, site, site));
-                    precedence.push(names);
-                }
-                _ => {
-                    let clear = [
-                        ("lift", need(&mut rng, "lift", 3.0, 6.0)),
-                        ("payload", need(&mut rng, "payload", 1.0, 3.0)),
-                    ];
-                    let rebuild = [
-                        ("lift", need(&mut rng, "lift", 1.0, 3.0)),
-                        ("payload", need(&mut rng, "payload", 2.0, 5.0)),
-                    ];
-                    let [survey, shutoff, rubble, build] =
-                        ["survey", "shutoff", "clear", "rebuild"].map(|t| format!("{t}-{i}"));
-                    let survey_need = [("survey", cap.ground("survey", 1.0))];
-                    let shutoff_need = [("payload", cap.ground("payload", 1.0))];
-                    tasks.push(task(survey.clone(), 300.0, &survey_need, site, site));
-                    tasks.push(task(shutoff.clone(), 600.0, &shutoff_need, site, site));
-                    tasks.push(task(rubble.clone(), 1800.0, &clear, site, site));
-                    tasks.push(task(build.clone(), 3600.0, &rebuild, site, site));
-                    precedence.push((survey, rubble.clone()));
-                    precedence.push((rubble.clone(), build));
-                    mutex.push((shutoff, rubble));
-                }
-            }
+            unit_tasks.add(&mut rng, i, kind);
         }
+        let UnitTasks {
+            tasks,
+            precedence,
+            mutex,
+            ..
+        } = unit_tasks;
         let parts = Parts {
             name: format!("emergency-{seed}"),
             description:
@@ -311,6 +203,182 @@ impl Emergency {
             mutex,
         };
         problem_file(layout, parts)
+    }
+}
+
+/// The site of each unit, of the kind its tasks need, named after it.
+fn unit_sites(units: &[usize]) -> Vec<(SiteKind, String)> {
+    units
+        .iter()
+        .enumerate()
+        .map(|(i, &kind)| match kind {
+            TREAT | RESCUE => (SiteKind::Survivor, format!("survivor-{i}")),
+            MEDICINE => (SiteKind::Ground, format!("shelter-{i}")),
+            AIRDROP => (SiteKind::Roof, format!("roof-{i}")),
+            FIRE => (SiteKind::Fire, format!("fire-{i}")),
+            _ => (SiteKind::Ground, format!("damaged-{i}")),
+        })
+        .collect()
+}
+
+/// The species of [`SPECIES`] as specs.
+fn species_table() -> Vec<SpeciesSpec> {
+    SPECIES
+        .iter()
+        .map(|&(name, space, speed, radius, traits)| species(name, speed, radius, space, traits))
+        .collect()
+}
+
+/// The tasks, precedence and mutex pairs of the units, added unit by unit.
+struct UnitTasks<'a> {
+    cap: &'a Capacity,
+    depot: &'a str,
+    hospitals: &'a [String],
+    sites: &'a [String],
+    tasks: Vec<TaskSpec>,
+    precedence: Vec<(String, String)>,
+    mutex: Vec<(String, String)>,
+}
+
+impl<'a> UnitTasks<'a> {
+    /// No tasks yet, for the units laid out in `layout`.
+    fn new(cap: &'a Capacity, layout: &'a Layout) -> UnitTasks<'a> {
+        UnitTasks {
+            cap,
+            depot: layout.depot.as_str(),
+            hospitals: &layout.hospitals,
+            sites: &layout.sites,
+            tasks: Vec::new(),
+            precedence: Vec::new(),
+            mutex: Vec::new(),
+        }
+    }
+
+    /// The tasks of unit `i`, of unit kind `kind`, at its site.
+    fn add(&mut self, rng: &mut Pcg64Mcg, i: usize, kind: usize) {
+        let sites = self.sites;
+        let site = sites[i].as_str();
+        match kind {
+            TREAT => self.treat(rng, i, site),
+            MEDICINE => self.medicine(rng, i, site),
+            AIRDROP => self.airdrop(rng, i, site),
+            RESCUE => self.rescue(rng, i, site),
+            FIRE => self.fire(rng, i, site),
+            _ => self.building(rng, i, site),
+        }
+    }
+
+    /// A requirement on the ground, drawn and capped.
+    fn need(&self, rng: &mut Pcg64Mcg, t: &str, lo: f64, hi: f64) -> f64 {
+        self.cap.ground(t, uniform(rng, lo, hi))
+    }
+
+    /// A treat unit: one task at the survivor.
+    fn treat(&mut self, rng: &mut Pcg64Mcg, i: usize, site: &str) {
+        let medical = self.need(rng, "medical", 1.0, 2.0);
+        self.tasks.push(task(
+            format!("treat-{i}"),
+            600.0,
+            &[("medical", medical)],
+            site,
+            site,
+        ));
+    }
+
+    /// A medicine unit: a delivery from the depot to the shelter.
+    fn medicine(&mut self, rng: &mut Pcg64Mcg, i: usize, site: &str) {
+        let payload = self.need(rng, "payload", 0.5, 2.0);
+        self.tasks.push(task(
+            format!("medicine-{i}"),
+            300.0,
+            &[("payload", payload)],
+            self.depot,
+            site,
+        ));
+    }
+
+    /// An airdrop unit: a delivery from the depot to a roof.
+    fn airdrop(&mut self, rng: &mut Pcg64Mcg, i: usize, site: &str) {
+        let payload = self.cap.air("payload", uniform(rng, 0.2, 0.5));
+        self.tasks.push(task(
+            format!("airdrop-{i}"),
+            60.0,
+            &[("payload", payload)],
+            self.depot,
+            site,
+        ));
+    }
+
+    /// A rescue unit: stabilise the survivor, then carry them to a hospital.
+    fn rescue(&mut self, rng: &mut Pcg64Mcg, i: usize, site: &str) {
+        let stabilise = self.need(rng, "medical", 0.5, 1.5);
+        let carry = self.need(rng, "payload", 0.5, 1.0);
+        let hospital = &self.hospitals[rng.gen_range(0..self.hospitals.len())];
+        let names = (format!("stabilise-{i}"), format!("carry-{i}"));
+        self.tasks.push(task(
+            names.0.clone(),
+            300.0,
+            &[("medical", stabilise)],
+            site,
+            site,
+        ));
+        self.tasks.push(task(
+            names.1.clone(),
+            300.0,
+            &[
+                ("medical", self.cap.ground("medical", 1.0)),
+                ("payload", carry),
+            ],
+            site,
+            hospital,
+        ));
+        self.precedence.push(names);
+    }
+
+    /// A fire unit: extinguish the fire, then inspect the site.
+    fn fire(&mut self, rng: &mut Pcg64Mcg, i: usize, site: &str) {
+        let large = rng.gen_bool(LARGE_FIRE);
+        let (water, duration) = if large {
+            (self.need(rng, "water", 5.0, 8.0), 1800.0)
+        } else {
+            (self.need(rng, "water", 2.0, 4.0), 900.0)
+        };
+        let names = (format!("extinguish-{i}"), format!("inspect-{i}"));
+        let survey = [("survey", self.cap.ground("survey", 1.0))];
+        self.tasks.push(task(
+            names.0.clone(),
+            duration,
+            &[("water", water)],
+            site,
+            site,
+        ));
+        self.tasks
+            .push(task(names.1.clone(), 120.0, &survey, site, site));
+        self.precedence.push(names);
+    }
+
+    /// A building unit: survey, shut off, clear the rubble and rebuild.
+    fn building(&mut self, rng: &mut Pcg64Mcg, i: usize, site: &str) {
+        let clear = [
+            ("lift", self.need(rng, "lift", 3.0, 6.0)),
+            ("payload", self.need(rng, "payload", 1.0, 3.0)),
+        ];
+        let rebuild = [
+            ("lift", self.need(rng, "lift", 1.0, 3.0)),
+            ("payload", self.need(rng, "payload", 2.0, 5.0)),
+        ];
+        let [survey, shutoff, rubble, build] =
+            ["survey", "shutoff", "clear", "rebuild"].map(|t| format!("{t}-{i}"));
+        let survey_need = [("survey", self.cap.ground("survey", 1.0))];
+        let shutoff_need = [("payload", self.cap.ground("payload", 1.0))];
+        let tasks = &mut self.tasks;
+        tasks.push(task(survey.clone(), 300.0, &survey_need, site, site));
+        tasks.push(task(shutoff.clone(), 600.0, &shutoff_need, site, site));
+        tasks.push(task(rubble.clone(), 1800.0, &clear, site, site));
+        tasks.push(task(build.clone(), 3600.0, &rebuild, site, site));
+        self.precedence.push((survey, rubble.clone()));
+        self.precedence.push((rubble.clone(), build));
+        self.mutex.push((shutoff, rubble));
     }
 }
 

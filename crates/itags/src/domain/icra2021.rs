@@ -35,8 +35,8 @@ use rand_pcg::Pcg64Mcg;
 
 use super::build::{draw_units, problem_file, sizes, species, task, team, uniform, Parts};
 pub use super::map_kind::{MapKind, RobocupMapFile};
-use super::sites::{layout, SiteKind};
-use crate::problem::file::{ProblemFile, SpeciesSpec};
+use super::sites::{layout, Layout, SiteKind};
+use crate::problem::file::{ProblemFile, SpeciesSpec, TaskSpec};
 
 /// Sizes of a generated problem.
 #[derive(Clone, Debug, PartialEq)]
@@ -93,87 +93,12 @@ impl Icra2021 {
         let (n_robots, target) = sizes(&mut rng, &self.robots, &self.tasks);
         // Scenario units of 1 or 3 tasks until the target is reached.
         let units = draw_units(&mut rng, target, &UNIT_SIZES, &[]);
-        // Roofs come from a stream of their own, so that the main stream
-        // (and the paper's problems) do not depend on the share.
-        let mut roofs = Pcg64Mcg::seed_from_u64(seed ^ ROOF_SURVIVOR_SALT);
         // Places: the hangar, hospitals, and one site per unit.
-        let sites: Vec<(SiteKind, String)> = units
-            .iter()
-            .enumerate()
-            .map(|(i, &kind)| match kind {
-                0..=2
-                    if self.roof_survivors > 0.0
-                        && roofs.gen_bool(self.roof_survivors.min(1.0)) =>
-                {
-                    (SiteKind::Roof, format!("roof-survivor-{i}"))
-                }
-                0..=2 => (SiteKind::Survivor, format!("survivor-{i}")),
-                _ => (SiteKind::Fire, format!("fire-{i}")),
-            })
-            .collect();
+        let sites = self.unit_sites(seed, &units);
         let on_roofs = sites.iter().any(|s| s.0 == SiteKind::Roof);
         let hospitals = 1 + usize::from(units.len() > 6);
         let layout = layout(&self.map, seed, "hangar", hospitals, &sites, 2.0);
-        let hangar = layout.depot.as_str();
-        let mut tasks = Vec::new();
-        let mut precedence = Vec::new();
-        let payload = |need: f64| [("payload", need)];
-        for (i, &kind) in units.iter().enumerate() {
-            let site = layout.sites[i].as_str();
-            let hospital = &layout.hospitals[rng.gen_range(0..layout.hospitals.len())];
-            match kind {
-                0 => tasks.push(task(
-                    format!("medicine-{i}"),
-                    360.0,
-                    &payload(uniform(&mut rng, 1.0, 2.0)),
-                    hangar,
-                    site,
-                )),
-                1 => tasks.push(task(
-                    format!("food-{i}"),
-                    300.0,
-                    &payload(uniform(&mut rng, 3.0, 4.9)),
-                    hangar,
-                    site,
-                )),
-                2 => {
-                    let (carry, meds, healed) = (
-                        format!("carry-{i}"),
-                        format!("hospital-meds-{i}"),
-                        format!("healed-{i}"),
-                    );
-                    tasks.push(task(
-                        carry.clone(),
-                        600.0,
-                        &payload(uniform(&mut rng, 3.0, 4.9)),
-                        site,
-                        hospital,
-                    ));
-                    tasks.push(task(
-                        meds.clone(),
-                        360.0,
-                        &payload(uniform(&mut rng, 1.0, 2.0)),
-                        hangar,
-                        hospital,
-                    ));
-                    tasks.push(task(healed.clone(), 0.0, &[], hospital, hospital));
-                    precedence.push((carry, healed.clone()));
-                    precedence.push((meds, healed));
-                }
-                _ => {
-                    let (water, supplies, repair) = (
-                        format!("water-{i}"),
-                        format!("supplies-{i}"),
-                        format!("repair-{i}"),
-                    );
-                    tasks.push(task(water.clone(), 600.0, &payload(3.74), hangar, site));
-                    tasks.push(task(supplies.clone(), 600.0, &payload(3.74), hangar, site));
-                    tasks.push(task(repair.clone(), 3600.0, &payload(1.0), site, site));
-                    precedence.push((water, supplies.clone()));
-                    precedence.push((supplies, repair));
-                }
-            }
-        }
+        let (tasks, precedence) = unit_tasks(&mut rng, &units, &layout);
         let species = vec![
             robot_type("aerial", 50.0, 2.5, 2.0, "air"),
             robot_type("ground", 25.0, 5.0, 1.0, "ground"),
@@ -196,6 +121,97 @@ impl Icra2021 {
         };
         problem_file(layout, parts)
     }
+
+    /// The site of each unit: a survivor (on a roof for a share of them) or
+    /// a fire.
+    fn unit_sites(&self, seed: u64, units: &[usize]) -> Vec<(SiteKind, String)> {
+        // Roofs come from a stream of their own, so that the main stream
+        // (and the paper's problems) do not depend on the share.
+        let mut roofs = Pcg64Mcg::seed_from_u64(seed ^ ROOF_SURVIVOR_SALT);
+        units
+            .iter()
+            .enumerate()
+            .map(|(i, &kind)| match kind {
+                0..=2
+                    if self.roof_survivors > 0.0
+                        && roofs.gen_bool(self.roof_survivors.min(1.0)) =>
+                {
+                    (SiteKind::Roof, format!("roof-survivor-{i}"))
+                }
+                0..=2 => (SiteKind::Survivor, format!("survivor-{i}")),
+                _ => (SiteKind::Fire, format!("fire-{i}")),
+            })
+            .collect()
+    }
+}
+
+/// The tasks and precedence pairs of the units, unit by unit.
+fn unit_tasks(
+    rng: &mut Pcg64Mcg,
+    units: &[usize],
+    layout: &Layout,
+) -> (Vec<TaskSpec>, Vec<(String, String)>) {
+    let hangar = layout.depot.as_str();
+    let mut tasks = Vec::new();
+    let mut precedence = Vec::new();
+    let payload = |need: f64| [("payload", need)];
+    for (i, &kind) in units.iter().enumerate() {
+        let site = layout.sites[i].as_str();
+        let hospital = &layout.hospitals[rng.gen_range(0..layout.hospitals.len())];
+        match kind {
+            0 => tasks.push(task(
+                format!("medicine-{i}"),
+                360.0,
+                &payload(uniform(rng, 1.0, 2.0)),
+                hangar,
+                site,
+            )),
+            1 => tasks.push(task(
+                format!("food-{i}"),
+                300.0,
+                &payload(uniform(rng, 3.0, 4.9)),
+                hangar,
+                site,
+            )),
+            2 => {
+                let (carry, meds, healed) = (
+                    format!("carry-{i}"),
+                    format!("hospital-meds-{i}"),
+                    format!("healed-{i}"),
+                );
+                tasks.push(task(
+                    carry.clone(),
+                    600.0,
+                    &payload(uniform(rng, 3.0, 4.9)),
+                    site,
+                    hospital,
+                ));
+                tasks.push(task(
+                    meds.clone(),
+                    360.0,
+                    &payload(uniform(rng, 1.0, 2.0)),
+                    hangar,
+                    hospital,
+                ));
+                tasks.push(task(healed.clone(), 0.0, &[], hospital, hospital));
+                precedence.push((carry, healed.clone()));
+                precedence.push((meds, healed));
+            }
+            _ => {
+                let (water, supplies, repair) = (
+                    format!("water-{i}"),
+                    format!("supplies-{i}"),
+                    format!("repair-{i}"),
+                );
+                tasks.push(task(water.clone(), 600.0, &payload(3.74), hangar, site));
+                tasks.push(task(supplies.clone(), 600.0, &payload(3.74), hangar, site));
+                tasks.push(task(repair.clone(), 3600.0, &payload(1.0), site, site));
+                precedence.push((water, supplies.clone()));
+                precedence.push((supplies, repair));
+            }
+        }
+    }
+    (tasks, precedence)
 }
 
 fn robot_type(name: &str, speed: f64, payload: f64, map_class: f64, space: &str) -> SpeciesSpec {

@@ -74,8 +74,33 @@ impl RandomProblem {
         let traits: Vec<String> = (0..self.traits.max(1))
             .map(|u| format!("trait-{u}"))
             .collect();
+        let species = self.draw_species(&mut rng, &traits);
+        let (map, free_cells) = self.map(&mut rng);
+        let robots = self.draw_robots(&mut rng, &species, &free_cells);
+        let tasks = self.draw_tasks(&mut rng, &traits, &species, &robots, &free_cells);
+        let precedence = self.draw_precedence(&mut rng, &tasks);
+        let mutex = self.draw_mutex(&mut rng, &tasks);
+
+        ProblemFile {
+            format: PROBLEM_FORMAT.to_string(),
+            name: format!("random-{seed}"),
+            description: None,
+            traits,
+            map,
+            places: Entries::default(),
+            species,
+            robots,
+            tasks,
+            precedence,
+            mutex,
+            solver: None,
+        }
+    }
+
+    /// The species, each with random values of some traits (species 0 all).
+    fn draw_species(&self, rng: &mut Pcg64Mcg, traits: &[String]) -> Vec<SpeciesSpec> {
         let n_species = self.species.max(1);
-        let species: Vec<SpeciesSpec> = (0..n_species)
+        (0..n_species)
             .map(|s| {
                 // Every species has at least one trait; species 0 has all, so
                 // every trait exists in the team.
@@ -93,18 +118,18 @@ impl RandomProblem {
                     space: if s % 2 == 1 { "air" } else { "ground" }.to_string(),
                 }
             })
-            .collect();
+            .collect()
+    }
 
-        let (map, free_cells) = self.map(&mut rng);
-        let point = |rng: &mut Pcg64Mcg| match free_cells.choose(rng) {
-            Some(&p) => p,
-            None => Point::new(
-                round(rng.gen_range(0.0..100.0)),
-                round(rng.gen_range(0.0..100.0)),
-            ),
-        };
-
-        let robots: Vec<RobotSpec> = (0..self.robots.max(1))
+    /// The robots, of random species (robot 0 of species 0), at random points.
+    fn draw_robots(
+        &self,
+        rng: &mut Pcg64Mcg,
+        species: &[SpeciesSpec],
+        free_cells: &[Point],
+    ) -> Vec<RobotSpec> {
+        let n_species = self.species.max(1);
+        (0..self.robots.max(1))
             .map(|r| RobotSpec {
                 name: format!("robot-{r}"),
                 // Species 0 first, so that every trait is in the team.
@@ -115,40 +140,38 @@ impl RandomProblem {
                 }]
                 .name
                 .clone(),
-                at: PointSpec::At(point(&mut rng)),
+                at: PointSpec::At(point(rng, free_cells)),
             })
-            .collect();
-        // The team's total of a trait, and the most one robot has.
-        let team_total = |t: &str| -> (f64, f64) {
-            robots
-                .iter()
-                .map(|r| {
-                    let s = species.iter().find(|s| s.name == r.species).unwrap();
-                    s.traits
-                        .0
-                        .iter()
-                        .find(|(k, _)| k == t)
-                        .map_or(0.0, |(_, v)| *v)
-                })
-                .fold((0.0, 0.0), |(sum, most), v| (sum + v, f64::max(most, v)))
-        };
+            .collect()
+    }
 
-        let tasks: Vec<TaskSpec> = (0..self.tasks)
+    /// The tasks, with requirements the team can meet and random sites.
+    fn draw_tasks(
+        &self,
+        rng: &mut Pcg64Mcg,
+        traits: &[String],
+        species: &[SpeciesSpec],
+        robots: &[RobotSpec],
+        free_cells: &[Point],
+    ) -> Vec<TaskSpec> {
+        (0..self.tasks)
             .map(|i| {
                 let mut requires = Vec::new();
-                for t in &traits {
+                for t in traits {
                     if rng.gen_bool(0.4) || (requires.is_empty() && t == traits.last().unwrap()) {
                         // About one to three robots' worth, never more than the
                         // team has.
-                        let (cap, one) = team_total(t);
+                        let (cap, one) = team_total(robots, species, t);
                         if cap > 0.0 {
                             let need = (one * rng.gen_range(0.5..2.5)).min(cap);
                             requires.push((t.clone(), (need * 100.0).floor() / 100.0));
                         }
                     }
                 }
-                let from = point(&mut rng);
-                let to = rng.gen_bool(0.3).then(|| PointSpec::At(point(&mut rng)));
+                let from = point(rng, free_cells);
+                let to = rng
+                    .gen_bool(0.3)
+                    .then(|| PointSpec::At(point(rng, free_cells)));
                 TaskSpec {
                     name: format!("task-{i}"),
                     requires: Entries(requires),
@@ -157,8 +180,11 @@ impl RandomProblem {
                     to,
                 }
             })
-            .collect();
+            .collect()
+    }
 
+    /// The precedence pairs, each pair (i, j), i < j, drawn with its density.
+    fn draw_precedence(&self, rng: &mut Pcg64Mcg, tasks: &[TaskSpec]) -> Vec<(String, String)> {
         let mut precedence = Vec::new();
         for i in 0..self.tasks {
             for j in i + 1..self.tasks {
@@ -167,6 +193,11 @@ impl RandomProblem {
                 }
             }
         }
+        precedence
+    }
+
+    /// The mutex pairs, two distinct random tasks each.
+    fn draw_mutex(&self, rng: &mut Pcg64Mcg, tasks: &[TaskSpec]) -> Vec<(String, String)> {
         let mut mutex = Vec::new();
         for _ in 0..self.mutex_pairs {
             if self.tasks >= 2 {
@@ -175,21 +206,7 @@ impl RandomProblem {
                 mutex.push((tasks[a].name.clone(), tasks[b].name.clone()));
             }
         }
-
-        ProblemFile {
-            format: PROBLEM_FORMAT.to_string(),
-            name: format!("random-{seed}"),
-            description: None,
-            traits,
-            map,
-            places: Entries::default(),
-            species,
-            robots,
-            tasks,
-            precedence,
-            mutex,
-            solver: None,
-        }
+        mutex
     }
 
     /// The map and the centres of cells where anything can stand.
@@ -248,6 +265,32 @@ impl RandomProblem {
         });
         (map, free)
     }
+}
+
+/// A random free cell's centre, or a random point when no cell is free.
+fn point(rng: &mut Pcg64Mcg, free_cells: &[Point]) -> Point {
+    match free_cells.choose(rng) {
+        Some(&p) => p,
+        None => Point::new(
+            round(rng.gen_range(0.0..100.0)),
+            round(rng.gen_range(0.0..100.0)),
+        ),
+    }
+}
+
+/// The team's total of a trait, and the most one robot has.
+fn team_total(robots: &[RobotSpec], species: &[SpeciesSpec], t: &str) -> (f64, f64) {
+    robots
+        .iter()
+        .map(|r| {
+            let s = species.iter().find(|s| s.name == r.species).unwrap();
+            s.traits
+                .0
+                .iter()
+                .find(|(k, _)| k == t)
+                .map_or(0.0, |(_, v)| *v)
+        })
+        .fold((0.0, 0.0), |(sum, most), v| (sum + v, f64::max(most, v)))
 }
 
 /// Rounds to 1/100, so that generated files read well.

@@ -18,7 +18,7 @@ mod png;
 pub use png::{png, Png, Rasteriser};
 
 use crate::geometry::{Point, Rect};
-use crate::problem::{Map, Problem};
+use crate::problem::{Map, PolygonMap, Problem};
 use crate::solution::SolutionFile;
 
 const MAP_WIDTH: f64 = 800.0;
@@ -44,6 +44,33 @@ pub fn svg(problem: &Problem, solution: Option<&SolutionFile>) -> String {
         Map::Open => (None, None),
         Map::Polygons(m) | Map::File { geometry: m, .. } => (Some(m), Some(m.bounds)),
     };
+    let view = view(problem, solution, bounds);
+    let scale = MAP_WIDTH / view.width().max(1e-9);
+    let map_height = view.height() * scale;
+    let frame = Frame { view, scale };
+
+    let mut out = String::new();
+    header(&mut out, problem, solution, &frame, map_height);
+    if let Some(m) = geometry {
+        map(&mut out, problem, &frame, m);
+    }
+    // Paths under the markers.
+    if let Some(s) = solution {
+        paths(&mut out, problem, &frame, s);
+    }
+    task_sites(&mut out, problem, &frame);
+    robot_starts(&mut out, problem, &frame);
+    places(&mut out, problem, &frame);
+    if let Some(s) = solution {
+        gantt(&mut out, problem, s, map_height + 2.0 * MARGIN);
+    }
+    out.push_str("</svg>\n");
+    out
+}
+
+/// The part of the map shown: its bounds, else a margin around every point
+/// and path.
+fn view(problem: &Problem, solution: Option<&SolutionFile>, bounds: Option<Rect>) -> Rect {
     let mut all: Vec<Point> = problem.points().to_vec();
     if let Some(s) = solution {
         for r in s.robots.iter().flatten() {
@@ -52,7 +79,7 @@ pub fn svg(problem: &Problem, solution: Option<&SolutionFile>) -> String {
             }
         }
     }
-    let view = bounds
+    bounds
         .or_else(|| {
             Rect::around(all.iter().copied())
                 .map(|r| r.expanded(r.width().max(r.height()).max(1.0) * 0.05))
@@ -60,26 +87,49 @@ pub fn svg(problem: &Problem, solution: Option<&SolutionFile>) -> String {
         .unwrap_or(Rect {
             min: Point::new(0.0, 0.0),
             max: Point::new(1.0, 1.0),
-        });
-    let scale = MAP_WIDTH / view.width().max(1e-9);
-    let map_height = view.height() * scale;
-    // Map y grows upwards; SVG y downwards.
-    let x = |p: Point| MARGIN + (p.x - view.min.x) * scale;
-    let y = |p: Point| MARGIN + (view.max.y - p.y) * scale;
-    let ring = |pts: &[Point]| {
+        })
+}
+
+/// Where map points land in the picture: the view scaled into the map area.
+struct Frame {
+    view: Rect,
+    scale: f64,
+}
+
+impl Frame {
+    /// The picture x of `p`.
+    fn x(&self, p: Point) -> f64 {
+        MARGIN + (p.x - self.view.min.x) * self.scale
+    }
+
+    /// The picture y of `p` (map y grows upwards; SVG y downwards).
+    fn y(&self, p: Point) -> f64 {
+        MARGIN + (self.view.max.y - p.y) * self.scale
+    }
+
+    /// The points of `pts` as an SVG `points` list.
+    fn ring(&self, pts: &[Point]) -> String {
         pts.iter()
-            .map(|&p| format!("{:.2},{:.2}", x(p), y(p)))
+            .map(|&p| format!("{:.2},{:.2}", self.x(p), self.y(p)))
             .collect::<Vec<_>>()
             .join(" ")
-    };
+    }
+}
 
+/// The opening tag, title, background and map area.
+fn header(
+    out: &mut String,
+    problem: &Problem,
+    solution: Option<&SolutionFile>,
+    frame: &Frame,
+    map_height: f64,
+) {
     let robots = problem.robots().len();
     let gantt_height = solution.map_or(0.0, |_| 60.0 + ROW * robots as f64);
     let (width, height) = (
         MAP_WIDTH + 2.0 * MARGIN,
         map_height + 2.0 * MARGIN + gantt_height,
     );
-    let mut out = String::new();
     let _ = writeln!(
         out,
         r#"<svg xmlns="http://www.w3.org/2000/svg" width="{width:.0}" height="{height:.0}" viewBox="0 0 {width:.0} {height:.0}" font-family="sans-serif" font-size="10">"#
@@ -92,98 +142,114 @@ pub fn svg(problem: &Problem, solution: Option<&SolutionFile>) -> String {
     let _ = writeln!(
         out,
         r##"<rect x="{MARGIN}" y="{MARGIN}" width="{:.2}" height="{map_height:.2}" fill="#f7f7f2" stroke="#555"/>"##,
-        view.width() * scale
+        frame.view.width() * frame.scale
     );
-    if let Some(m) = geometry {
-        for r in &m.regions {
+}
+
+/// The map's regions, then its obstacles (darker where they block the air).
+fn map(out: &mut String, problem: &Problem, frame: &Frame, m: &PolygonMap) {
+    for r in &m.regions {
+        let _ = writeln!(
+            out,
+            r##"<polygon points="{}" fill="#dcdcdc" stroke="#c8c8c8" stroke-width="0.5"/>"##,
+            frame.ring(&r.polygon)
+        );
+    }
+    for (i, o) in m.obstacles.iter().enumerate() {
+        let blocks_air = o
+            .blocks
+            .iter()
+            .any(|s| problem.spaces()[s.index()] == "air");
+        let fill = if blocks_air { "#5a4040" } else { "#8a8a8a" };
+        let name = o.name.clone().unwrap_or_else(|| format!("obstacle {i}"));
+        let spaces: Vec<&str> = o
+            .blocks
+            .iter()
+            .map(|s| problem.spaces()[s.index()].as_str())
+            .collect();
+        let _ = writeln!(
+            out,
+            r##"<polygon points="{}" fill="{fill}" stroke="#333" stroke-width="0.5"><title>{} (blocks {})</title></polygon>"##,
+            frame.ring(&o.polygon),
+            escape(&name),
+            escape(&spaces.join(", "))
+        );
+    }
+}
+
+/// The solution's paths: each robot's legs, then the paths robots take
+/// while doing a task (dashed).
+fn paths(out: &mut String, problem: &Problem, frame: &Frame, s: &SolutionFile) {
+    for (i, r) in s.robots.iter().flatten().enumerate() {
+        let c = problem.robot_by_name(&r.name).map_or(i, |id| id.index());
+        for leg in &r.legs {
             let _ = writeln!(
                 out,
-                r##"<polygon points="{}" fill="#dcdcdc" stroke="#c8c8c8" stroke-width="0.5"/>"##,
-                ring(&r.polygon)
-            );
-        }
-        for (i, o) in m.obstacles.iter().enumerate() {
-            let blocks_air = o
-                .blocks
-                .iter()
-                .any(|s| problem.spaces()[s.index()] == "air");
-            let fill = if blocks_air { "#5a4040" } else { "#8a8a8a" };
-            let name = o.name.clone().unwrap_or_else(|| format!("obstacle {i}"));
-            let spaces: Vec<&str> = o
-                .blocks
-                .iter()
-                .map(|s| problem.spaces()[s.index()].as_str())
-                .collect();
-            let _ = writeln!(
-                out,
-                r##"<polygon points="{}" fill="{fill}" stroke="#333" stroke-width="0.5"><title>{} (blocks {})</title></polygon>"##,
-                ring(&o.polygon),
-                escape(&name),
-                escape(&spaces.join(", "))
+                r#"<polyline points="{}" fill="none" stroke="{}" stroke-width="1.5" stroke-opacity="0.8"><title>{} to {}</title></polyline>"#,
+                frame.ring(&leg.path),
+                colour(c),
+                escape(&r.name),
+                escape(&leg.to_task)
             );
         }
     }
-    // Paths under the markers.
-    if let Some(s) = solution {
-        for (i, r) in s.robots.iter().flatten().enumerate() {
-            let c = problem.robot_by_name(&r.name).map_or(i, |id| id.index());
-            for leg in &r.legs {
+    for t in s.tasks.iter().flatten() {
+        for (robot, path) in &t.paths {
+            if path.len() > 1 {
+                let c = problem.robot_by_name(robot).map_or(0, |id| id.index());
                 let _ = writeln!(
                     out,
-                    r#"<polyline points="{}" fill="none" stroke="{}" stroke-width="1.5" stroke-opacity="0.8"><title>{} to {}</title></polyline>"#,
-                    ring(&leg.path),
-                    colour(c),
-                    escape(&r.name),
-                    escape(&leg.to_task)
+                    r#"<polyline points="{}" fill="none" stroke="{}" stroke-width="2.5" stroke-dasharray="4 2"/>"#,
+                    frame.ring(path),
+                    colour(c)
                 );
             }
         }
-        for t in s.tasks.iter().flatten() {
-            for (robot, path) in &t.paths {
-                if path.len() > 1 {
-                    let c = problem.robot_by_name(robot).map_or(0, |id| id.index());
-                    let _ = writeln!(
-                        out,
-                        r#"<polyline points="{}" fill="none" stroke="{}" stroke-width="2.5" stroke-dasharray="4 2"/>"#,
-                        ring(path),
-                        colour(c)
-                    );
-                }
-            }
-        }
     }
+}
+
+/// A marker per task at its start, with a line to its end if it moves.
+fn task_sites(out: &mut String, problem: &Problem, frame: &Frame) {
     for t in problem.tasks() {
         let (a, b) = (problem.point(t.from.point), problem.point(t.to.point));
         if a != b {
             let _ = writeln!(
                 out,
                 r##"<line x1="{:.2}" y1="{:.2}" x2="{:.2}" y2="{:.2}" stroke="#b06000" stroke-width="0.8" stroke-dasharray="2 2"/>"##,
-                x(a),
-                y(a),
-                x(b),
-                y(b)
+                frame.x(a),
+                frame.y(a),
+                frame.x(b),
+                frame.y(b)
             );
         }
         let _ = writeln!(
             out,
             r##"<rect x="{:.2}" y="{:.2}" width="7" height="7" fill="#e08000" stroke="#603000"><title>task {}</title></rect>"##,
-            x(a) - 3.5,
-            y(a) - 3.5,
+            frame.x(a) - 3.5,
+            frame.y(a) - 3.5,
             escape(&t.name)
         );
     }
+}
+
+/// A marker per robot at its start, in the robot's colour.
+fn robot_starts(out: &mut String, problem: &Problem, frame: &Frame) {
     for (i, r) in problem.robots().iter().enumerate() {
         let p = problem.point(r.at.point);
         let _ = writeln!(
             out,
             r##"<circle cx="{:.2}" cy="{:.2}" r="4" fill="{}" stroke="#000" stroke-width="0.5"><title>robot {} ({})</title></circle>"##,
-            x(p),
-            y(p),
+            frame.x(p),
+            frame.y(p),
             colour(i),
             escape(&r.name),
             escape(&problem.species()[r.species.index()].name)
         );
     }
+}
+
+/// A dot and label per place (a map's own places only when there are few).
+fn places(out: &mut String, problem: &Problem, frame: &Frame) {
     for pl in problem
         .places()
         .iter()
@@ -191,7 +257,7 @@ pub fn svg(problem: &Problem, solution: Option<&SolutionFile>) -> String {
     {
         let p = problem.point(pl.point);
         // Labels near the right edge end at their place instead of starting there.
-        let (dx, anchor) = if x(p) > MARGIN + MAP_WIDTH - 90.0 {
+        let (dx, anchor) = if frame.x(p) > MARGIN + MAP_WIDTH - 90.0 {
             (-5.0, "end")
         } else {
             (5.0, "start")
@@ -199,18 +265,13 @@ pub fn svg(problem: &Problem, solution: Option<&SolutionFile>) -> String {
         let _ = writeln!(
             out,
             r##"<circle cx="{:.2}" cy="{:.2}" r="2" fill="#222"/><text x="{:.2}" y="{:.2}" fill="#222" text-anchor="{anchor}">{}</text>"##,
-            x(p),
-            y(p),
-            x(p) + dx,
-            y(p) - 5.0,
+            frame.x(p),
+            frame.y(p),
+            frame.x(p) + dx,
+            frame.y(p) - 5.0,
             escape(&pl.name)
         );
     }
-    if let Some(s) = solution {
-        gantt(&mut out, problem, s, map_height + 2.0 * MARGIN);
-    }
-    out.push_str("</svg>\n");
-    out
 }
 
 /// A row per robot below the map: thin bars for travel, thick for tasks.
