@@ -19,6 +19,7 @@ impl BitSet {
     }
 
     /// Adds `i`; false if it was already there.
+    #[inline]
     pub fn insert(&mut self, i: usize) -> bool {
         let (w, b) = (i / 64, 1u64 << (i % 64));
         let fresh = self.words[w] & b == 0;
@@ -32,6 +33,7 @@ impl BitSet {
     }
 
     /// Whether `i` is a member (false beyond the capacity).
+    #[inline]
     pub fn contains(&self, i: usize) -> bool {
         self.words
             .get(i / 64)
@@ -62,6 +64,7 @@ impl BitSet {
 
     /// Members stored in the given range of words, in increasing order,
     /// numbered from the range's first bit (one row of a matrix of bits).
+    #[inline]
     pub(crate) fn iter_words(
         &self,
         words: std::ops::Range<usize>,

@@ -46,11 +46,13 @@ impl Allocation {
     }
 
     /// Adds a robot; false if it was already there.
+    #[inline]
     pub fn assign(&mut self, task: TaskId, robot: RobotId) -> bool {
         self.bits.insert(self.bit(task, robot))
     }
 
     /// Whether `robot` is in `task`'s coalition.
+    #[inline]
     pub fn has(&self, task: TaskId, robot: RobotId) -> bool {
         self.bits.contains(self.bit(task, robot))
     }
@@ -65,6 +67,7 @@ impl Allocation {
     /// assert_eq!(a.coalition(TaskId(1)).collect::<Vec<_>>(), vec![RobotId(3), RobotId(69)]);
     /// assert_eq!(a.coalition(TaskId(0)).count(), 0);
     /// ```
+    #[inline]
     pub fn coalition(&self, task: TaskId) -> impl Iterator<Item = RobotId> + '_ {
         let first = task.index() * self.stride;
         self.bits

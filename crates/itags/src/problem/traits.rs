@@ -22,6 +22,7 @@ use super::{Allocation, Problem, RobotId, TaskId, TRAIT_TOLERANCE};
 
 /// How much of `need` is still missing when `have` is given; shortfalls
 /// within the trait tolerance count as met.
+#[inline]
 pub fn unmet(need: f64, have: f64) -> f64 {
     if have >= need * (1.0 - TRAIT_TOLERANCE) {
         0.0
@@ -31,12 +32,14 @@ pub fn unmet(need: f64, have: f64) -> f64 {
 }
 
 /// What `robots` bring of trait `u` together, summed in the order given.
+#[inline]
 pub fn brought(problem: &Problem, robots: impl IntoIterator<Item = RobotId>, u: usize) -> f64 {
     let q = problem.robot_traits();
     robots.into_iter().map(|r| q.get(r.index(), u)).sum()
 }
 
 /// The shortfall of trait `u` for `task` when `robots` are its coalition.
+#[inline]
 pub fn trait_unmet(
     problem: &Problem,
     task: TaskId,
@@ -48,9 +51,32 @@ pub fn trait_unmet(
 }
 
 /// One task's row of the mismatch under `alloc`, summed over traits.
+///
+/// Equal, bit for bit, to summing [`trait_unmet`] over the traits: each
+/// trait's sum runs over the coalition in id order, as there; the
+/// coalition is only decoded once.
 pub fn task_mismatch(problem: &Problem, alloc: &Allocation, task: TaskId) -> f64 {
-    (0..problem.traits().len())
-        .map(|u| trait_unmet(problem, task, alloc.coalition(task), u))
+    const ON_STACK: usize = 32;
+    let traits = problem.traits().len();
+    let need = problem.desired_traits().row(task.index());
+    let q = problem.robot_traits();
+    let mut stack = [-0.0f64; ON_STACK];
+    let mut heap = Vec::new();
+    let have: &mut [f64] = if traits <= ON_STACK {
+        &mut stack[..traits]
+    } else {
+        heap.resize(traits, -0.0);
+        &mut heap
+    };
+    // -0.0 is where an f64 sum starts, so these are the same sums.
+    for r in alloc.coalition(task) {
+        for (h, v) in have.iter_mut().zip(q.row(r.index())) {
+            *h += v;
+        }
+    }
+    need.iter()
+        .zip(have.iter())
+        .map(|(&n, &h)| unmet(n, h))
         .sum()
 }
 
@@ -101,4 +127,47 @@ pub fn shortfalls(problem: &Problem, alloc: &Allocation) -> Vec<Shortfall> {
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::domain::random::{random_allocation, RandomProblem};
+
+    #[test]
+    fn task_mismatch_is_the_sum_of_each_traits_shortfall_bit_for_bit() {
+        for seed in 0..60u64 {
+            let params = RandomProblem {
+                traits: 1 + seed as usize % 4,
+                ..RandomProblem::default()
+            };
+            let (p, _) = Problem::from_file(&params.generate(seed), None).unwrap();
+            let full = random_allocation(&p, seed);
+            // Partial allocations too: every other task emptied.
+            let mut partial = Allocation::for_problem(&p);
+            for t in (0..p.tasks().len()).step_by(2).map(TaskId::from) {
+                for r in full.coalition(t) {
+                    partial.assign(t, r);
+                }
+            }
+            for a in [&full, &partial, &Allocation::for_problem(&p)] {
+                for t in (0..p.tasks().len()).map(TaskId::from) {
+                    let by_trait: f64 = (0..p.traits().len())
+                        .map(|u| trait_unmet(&p, t, a.coalition(t), u))
+                        .sum();
+                    let fast = task_mismatch(&p, a, t);
+                    assert_eq!(
+                        fast.to_bits(),
+                        by_trait.to_bits(),
+                        "seed {seed}, task {t:?}"
+                    );
+                }
+            }
+            assert_eq!(
+                trait_mismatch(&p, &full),
+                0.0,
+                "a random allocation meets every task"
+            );
+        }
+    }
 }
