@@ -7,7 +7,7 @@
 //! Robots bring continuous traits (water, payload, ...); tasks require them,
 //! in a network of precedence and mutual exclusion, on a map. A solution
 //! says **who** does each task (a coalition per task), **when** (a schedule)
-//! and **how** (collision-free paths), and [`verify`] checks any solution
+//! and **how** (collision-free paths), and [`verify()`] checks any solution
 //! with code of its own.
 //!
 //! ```
@@ -46,7 +46,7 @@
 //!   exclusion, travel; tabu search over orderings).
 //! - [`allocate`]: ITAGS and ITAGS_S, the search over allocations guided by
 //!   TETAQ; [`baselines`]: CFLA, CFLA2 and CCF beside it.
-//! - [`solve`]: one entry point for every algorithm.
+//! - [`solve`](mod@solve): one entry point for every algorithm.
 //! - [`domain`]: problem generators and maps; [`render`]: pictures;
 //!   [`experiment`]: suites of runs and their reports.
 

@@ -2,7 +2,7 @@
 //! best-first search over the incremental task allocation graph, guided by
 //! TETAQ and interleaved with scheduling and motion planning. ITAGS and its
 //! sequential variant ITAGS_S only; the baselines sit beside this layer and
-//! [`crate::solve`] chooses between them.
+//! [`crate::solve`](mod@crate::solve) chooses between them.
 //!
 //! ```
 //! use itags::allocate::{search, SearchOptions};

@@ -6,7 +6,7 @@
 //!
 //! All three solve the CFSTP: tasks with a workload, a utility u(t, c) that
 //! says how much of it coalition c does per unit of time, travel between
-//! locations, time in steps. [`preprocess`] recasts a problem as the paper
+//! locations, time in steps. `preprocess.rs` recasts a problem as the paper
 //! does: a complete graph over the problem's locations with every robot's
 //! travel times from the same [`Motion`] layer as ITAGS, a constant workload
 //! w_t, and u(t, c) = w_t / exec(t, c) when c meets t's traits, else 0, with
@@ -17,14 +17,14 @@
 //! are complete, and never overlaps a mutex partner; milestones need no
 //! robot and run as soon as they may.
 //!
-//! - **CFLA** ([`cfla`]): at each step, for every available unallocated
+//! - **CFLA** (`cfla.rs`): at each step, for every available unallocated
 //!   task, its ECF coalition among the free robots; a one-step look-ahead
 //!   scores each task by the number of other tasks still completable once
 //!   it is done; the best task gets its coalition, one allocation per step.
 //! - **CFLA2**: the same with the improved look-ahead: only tasks with a
 //!   later deadline count, each weighted 2 - z(w_t) (z the workload
 //!   normalised over the tasks), so lighter tasks count more.
-//! - **CCF** ([`ccf`]): at each step each free robot heads for the nearest
+//! - **CCF** (`ccf.rs`): at each step each free robot heads for the nearest
 //!   task it can reach, preferring tasks nobody is on yet (a task gains at
 //!   most one robot per step); robots at a task work on it, it progresses
 //!   by u(t, c) step per step, and it is complete when its workload is

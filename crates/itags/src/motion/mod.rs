@@ -20,7 +20,7 @@
 //! ```
 
 mod astar;
-pub mod freespace;
+mod freespace;
 pub mod lazy_prm;
 mod roadmap;
 pub mod straight;
@@ -30,7 +30,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Arc, OnceLock};
 use std::time::Instant;
 
-pub use freespace::{Corner, FreeSpace, NotFree};
+pub use freespace::{Corner, FreeSpace, NotFree, PLANNER_CLEARANCE_SLACK};
 
 use crate::geometry::{polyline_length, Point, Rect};
 pub use crate::problem::PlannerKind;

@@ -23,7 +23,7 @@
 //! ```
 
 mod allocation;
-pub mod diagnostic;
+mod diagnostic;
 pub mod file;
 mod json;
 mod locate;
@@ -37,7 +37,7 @@ mod write;
 use std::path::{Path, PathBuf};
 
 pub use allocation::{read_allocation, Allocation, AllocationError};
-pub use diagnostic::{render, Diagnostic, JsonPath, Location, Report, Severity};
+pub use diagnostic::{render, Diagnostic, JsonPath, Location, Report, Segment, Severity};
 pub use file::{ProblemFile, PROBLEM_FORMAT};
 pub use json::to_pretty_json;
 pub use network::TaskNetwork;

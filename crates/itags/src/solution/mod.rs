@@ -1,7 +1,7 @@
 //! Solutions: the `itags-solution/1` document, and the independent verifier
 //! that checks one against its problem.
 
-pub mod file;
+mod file;
 pub mod verify;
 
 pub use file::{Leg, RobotPlan, SolutionFile, Status, TaskPlan, SOLUTION_FORMAT};
