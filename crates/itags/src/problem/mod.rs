@@ -42,7 +42,7 @@ pub use file::{ProblemFile, PROBLEM_FORMAT};
 pub use json::to_pretty_json;
 pub use network::TaskNetwork;
 pub use solver::{Algorithm, PlannerKind, SolverDefaults};
-pub use validate::TRAIT_TOLERANCE;
+pub use traits::TRAIT_TOLERANCE;
 
 use crate::geometry::{disc_hits_ring, ring_contains, Point, Rect};
 

@@ -18,7 +18,12 @@
 //! assert_eq!(traits::trait_mismatch(&p, &a), 0.0);
 //! ```
 
-use super::{Allocation, Problem, RobotId, TaskId, TRAIT_TOLERANCE};
+use super::{Allocation, Problem, RobotId, TaskId};
+
+/// Relative tolerance when comparing trait sums with requirements: a
+/// shortfall within `need * TRAIT_TOLERANCE` counts as met (sums of
+/// decimal trait values are rarely exact).
+pub const TRAIT_TOLERANCE: f64 = 1e-9;
 
 /// How much of `need` is still missing when `have` is given; shortfalls
 /// within the trait tolerance count as met.

@@ -32,9 +32,6 @@ use super::{
 };
 use crate::geometry::{check_ring, Point, RingDefect};
 
-/// Relative tolerance when comparing trait sums with requirements.
-pub const TRAIT_TOLERANCE: f64 = 1e-9;
-
 /// Reads JSON text and validates it: syntax, format tag and shape errors
 /// stop at the first; then unknown keys and every validation diagnostic,
 /// each located in `text` and sorted errors first, then by position.

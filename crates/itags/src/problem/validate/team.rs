@@ -2,8 +2,9 @@
 //! task points, trait capacity, and what is unused.
 
 use super::map::blocked_reason;
-use super::{item_name, root, Checker, TRAIT_TOLERANCE};
+use super::{item_name, root, Checker};
 use crate::problem::diagnostic::Diagnostic;
+use crate::problem::traits::unmet;
 use crate::problem::{Blocked, PointId, PolygonMap, Robot, Site, Species, Task};
 
 /// What the team checks share: the species, the robots whose species and
@@ -187,7 +188,7 @@ fn capacity(c: &mut Checker, team: &Team, ti: usize, t: &Task, points_ok: bool) 
             .map(|s| s.traits[u])
             .fold(0.0, f64::max);
         let bound = total + (team.robots - team.members.len()) as f64 * best;
-        if bound < need * (1.0 - TRAIT_TOLERANCE) {
+        if unmet(need, bound) > 0.0 {
             let has = if team.complete {
                 format!("has only {total}")
             } else {
@@ -216,7 +217,7 @@ fn capacity(c: &mut Checker, team: &Team, ti: usize, t: &Task, points_ok: bool) 
             })
             .map(|(_, _, s)| s.traits[u])
             .sum();
-        if reachable < need * (1.0 - TRAIT_TOLERANCE) {
+        if unmet(need, reachable) > 0.0 {
             c.error(
                 Diagnostic::error(
                     at,
