@@ -244,12 +244,17 @@ fn limits_end_the_run_with_a_status() {
         ..SolveOptions::default()
     };
     let full = Solver::new(&p, with(Some(20), None)).solve().stats;
-    // Every node waiting or seen holds its allocation (12 tasks x 1 word)
-    // and, waiting, its schedule (12 starts, ends and order entries):
-    // about 150 bytes seen, 500 waiting.
-    let per_node = full.memory_peak as f64 / (full.open_peak + full.generated) as f64;
+    // A waiting node is 40 bytes (key, number, mismatch, parent, task,
+    // robot) and a seen allocation 29 (its hash and origin in the table);
+    // each of the 20 expanded nodes keeps its allocation (12 tasks x 1
+    // word) and schedule (12 starts, ends and order entries), about 420
+    // bytes. So about 35 bytes per node, far below the 11 KB a node took
+    // when each held its allocation and schedule.
+    let expanded_bytes = 20.0 * 420.0;
+    let per_node =
+        (full.memory_peak as f64 - expanded_bytes) / (full.open_peak + full.generated) as f64;
     assert!(
-        (100.0..700.0).contains(&per_node),
+        (30.0..45.0).contains(&per_node),
         "{per_node} bytes per node"
     );
     let half = Solver::new(&p, with(Some(20), Some(full.memory_peak / 2))).solve();

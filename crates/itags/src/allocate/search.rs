@@ -2,7 +2,8 @@
 //! sequential variant.
 
 use std::cmp::Ordering;
-use std::collections::{BinaryHeap, HashSet};
+use std::collections::{BinaryHeap, HashMap};
+use std::hash::{BuildHasherDefault, Hasher};
 use std::time::Instant;
 
 use rayon::prelude::*;
@@ -12,20 +13,29 @@ use super::heuristics::{apr_of, nsq, tetaq};
 use super::{Progress, SearchOptions, SearchOutcome, SearchStats};
 use crate::bytes::bytes_text;
 use crate::motion::Motion;
-use crate::problem::traits::{brought, total_required, trait_mismatch, trait_unmet, unmet};
+use crate::problem::traits::{
+    brought, task_mismatch, task_mismatch_with, total_required, trait_mismatch, trait_unmet, unmet,
+};
 use crate::problem::{Algorithm, Allocation, PlannerKind, Problem, RobotId, TaskId};
 use crate::schedule::solution::{solution_file, unsolved_file};
 use crate::schedule::{Schedule, Scheduler};
 use crate::solution::Status;
 
+/// A node waiting in the open list: a few words. Its allocation is its
+/// parent's (a node already expanded) plus one robot on one task; it is
+/// rebuilt, with its schedule, when the node is popped.
 struct Node {
-    alloc: Allocation,
-    /// The schedule (ITAGS only: ITAGS_S schedules only complete allocations).
-    schedule: Option<Schedule>,
-    mismatch: f64,
     key: f64,
     seq: u64,
+    mismatch: f64,
+    /// Index into `Search::expanded`, or [`ROOT`].
+    parent: u32,
+    task: u32,
+    robot: u32,
 }
+
+/// The parent of the root, which has none.
+const ROOT: u32 = u32::MAX;
 
 impl PartialEq for Node {
     fn eq(&self, other: &Self) -> bool {
@@ -48,21 +58,99 @@ impl PartialOrd for Node {
     }
 }
 
-impl Node {
-    /// Bytes this node holds while it waits in the open list.
+/// Bytes a node holds while it waits in the open list.
+const NODE_BYTES: u64 = std::mem::size_of::<Node>() as u64;
+
+/// A node that was expanded: its allocation, and the (improved) schedule
+/// its children were scheduled from (ITAGS). Few: one per expansion.
+struct Expanded {
+    alloc: Allocation,
+    schedule: Option<Schedule>,
+    /// The allocation's Zobrist hash (see [`member_hash`]).
+    hash: u64,
+}
+
+impl Expanded {
     fn bytes(&self) -> u64 {
         let schedule = self.schedule.as_ref().map_or(0, |s| {
             s.order.capacity() * std::mem::size_of::<TaskId>()
                 + (s.start.capacity() + s.end.capacity()) * std::mem::size_of::<f64>()
         });
-        (std::mem::size_of::<Node>() + self.alloc.heap_bytes() + schedule) as u64
+        (std::mem::size_of::<Expanded>() + self.alloc.heap_bytes() + schedule) as u64
     }
 }
 
-/// Bytes an allocation holds in the seen set: the entry, its heap words, and
-/// the table's control byte, over the table's 7/8 load factor.
-fn seen_bytes(alloc: &Allocation) -> u64 {
-    ((std::mem::size_of::<Allocation>() + alloc.heap_bytes() + 1) as u64 * 8).div_ceil(7)
+/// The Zobrist key of one (task, robot) membership: an allocation's hash is
+/// the XOR of its members' keys, so a child's is its parent's XOR one key.
+fn member_hash(task: TaskId, robot: RobotId) -> u64 {
+    // splitmix64 of the pair: fixed, so runs are reproducible.
+    let mut z = (u64::from(task.0) << 32 | u64::from(robot.0)) ^ 0x9E37_79B9_7F4A_7C15;
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// Where an allocation of the seen set came from: its parent's allocation
+/// plus one member (the root: no parent).
+#[derive(Clone, Copy)]
+struct Origin {
+    parent: u32,
+    task: u32,
+    robot: u32,
+}
+
+/// A hasher that passes a `u64` key through: the keys are Zobrist hashes,
+/// already uniform.
+#[derive(Default)]
+struct PassThrough(u64);
+
+impl Hasher for PassThrough {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.0 = self.0.rotate_left(8) ^ u64::from(b);
+        }
+    }
+    fn write_u64(&mut self, n: u64) {
+        self.0 = n;
+    }
+}
+
+/// The allocations generated so far, for exact duplicate detection: by
+/// Zobrist hash, each with its origin, from which the allocation is rebuilt
+/// to compare whenever two hashes are equal. Two different allocations with
+/// one hash are both kept (the second in `clashes`).
+#[derive(Default)]
+struct Seen {
+    first: HashMap<u64, Origin, BuildHasherDefault<PassThrough>>,
+    clashes: Vec<(u64, Origin)>,
+}
+
+/// Bytes an entry of the seen set holds: key, origin and the table's control
+/// byte, over the table's 7/8 load factor.
+const SEEN_BYTES: u64 = ((std::mem::size_of::<(u64, Origin)>() + 1) as u64 * 8).div_ceil(7);
+
+impl Seen {
+    fn len(&self) -> usize {
+        self.first.len() + self.clashes.len()
+    }
+
+    /// Adds the allocation of hash `hash` from `origin`; false if an equal
+    /// one was there. `same(o)` says whether the allocation of a stored
+    /// origin `o` equals it (asked only when the hashes are equal).
+    fn insert(&mut self, hash: u64, origin: Origin, same: impl Fn(Origin) -> bool) -> bool {
+        let Some(&stored) = self.first.get(&hash) else {
+            self.first.insert(hash, origin);
+            return true;
+        };
+        if same(stored) || self.clashes.iter().any(|&(h, o)| h == hash && same(o)) {
+            return false;
+        }
+        self.clashes.push((hash, origin));
+        true
+    }
 }
 
 /// The children worth generating: a robot on a task that still lacks a
@@ -153,7 +241,9 @@ pub(super) fn run(
         total_required: total_required(problem),
         scheduling: 0.0,
         open: BinaryHeap::new(),
-        seen: HashSet::new(),
+        seen: Seen::default(),
+        expanded: Vec::new(),
+        root_schedule: None,
         memory: 0,
         seq: 0,
         progress,
@@ -162,7 +252,8 @@ pub(super) fn run(
     search.run()
 }
 
-/// One search in progress: the open list, the seen set and the counters.
+/// One search in progress: the open list, the seen set, the nodes expanded
+/// and the counters.
 struct Search<'a, F> {
     problem: &'a Problem,
     options: &'a SearchOptions,
@@ -175,8 +266,11 @@ struct Search<'a, F> {
     /// Seconds spent scheduling so far.
     scheduling: f64,
     open: BinaryHeap<Node>,
-    seen: HashSet<Allocation>,
-    /// Bytes the open list and the seen set hold (see `Node::bytes`).
+    seen: Seen,
+    expanded: Vec<Expanded>,
+    /// The root's schedule (ITAGS), from which its children are rebuilt.
+    root_schedule: Option<Schedule>,
+    /// Bytes the open list, the seen set and the expanded nodes hold.
     memory: u64,
     /// The number of the last node generated (ties break to the earliest).
     seq: u64,
@@ -202,18 +296,22 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
             return (Status::Infeasible, Some(e), None);
         }
         while let Some(node) = self.open.pop() {
-            self.memory -= node.bytes();
+            self.memory -= NODE_BYTES;
             self.report_progress();
             if let Some(why) = self.limit_before_expanding() {
                 return (Status::Limit, Some(why), None);
             }
+            let Some((alloc, schedule, hash)) = self.rebuild(&node) else {
+                self.stats.pruned_motion += 1;
+                continue;
+            };
             if node.mismatch <= 0.0 {
-                match self.complete(node) {
+                match self.complete(alloc, schedule) {
                     Some(found) => return (Status::Solved, None, Some(found)),
                     None => continue,
                 }
             }
-            self.expand(node);
+            self.expand(alloc, schedule, hash);
             if let Some(why) = self.limit_after_expanding() {
                 return (Status::Limit, Some(why), None);
             }
@@ -226,26 +324,60 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
     /// The empty allocation (scheduled for ITAGS), into the open list.
     fn push_root(&mut self) -> Result<(), String> {
         let alloc = Allocation::for_problem(self.problem);
-        let mut schedule = None;
         if !self.options.sequential {
             let scheduler = &self.scheduler;
             let s = timed(&mut self.scheduling, || scheduler.schedule(&alloc));
-            schedule = Some(s.map_err(|e| e.to_string())?);
+            self.root_schedule = Some(s.map_err(|e| e.to_string())?);
         }
         let mismatch = trait_mismatch(self.problem, &alloc);
-        self.memory = seen_bytes(&alloc);
-        self.seen.insert(alloc.clone());
-        let root = Node {
-            alloc,
-            schedule,
-            mismatch,
+        let root = Origin {
+            parent: ROOT,
+            task: 0,
+            robot: 0,
+        };
+        self.seen.insert(0, root, |_| false);
+        self.memory = SEEN_BYTES + NODE_BYTES;
+        self.open.push(Node {
             key: 0.0,
             seq: self.seq,
-        };
-        self.memory += root.bytes();
-        self.open.push(root);
+            mismatch,
+            parent: ROOT,
+            task: 0,
+            robot: 0,
+        });
         self.stats.best_apr = apr_of(mismatch, self.total_required);
         Ok(())
+    }
+
+    /// The allocation of an origin: its parent's plus its member.
+    fn allocation_of(&self, parent: u32, task: u32, robot: u32) -> Allocation {
+        match self.expanded.get(parent as usize) {
+            Some(p) => p.alloc.with(TaskId(task), RobotId(robot)),
+            None => Allocation::for_problem(self.problem),
+        }
+    }
+
+    /// A popped node's allocation, schedule (ITAGS: scheduled again from its
+    /// parent's, exactly as when it was generated) and hash; None if that
+    /// schedule cannot be made (it could when the node was generated, so
+    /// this does not happen).
+    fn rebuild(&mut self, node: &Node) -> Option<(Allocation, Option<Schedule>, u64)> {
+        let alloc = self.allocation_of(node.parent, node.task, node.robot);
+        let Some(parent) = self.expanded.get(node.parent as usize) else {
+            return Some((alloc, self.root_schedule.clone(), 0));
+        };
+        let (task, robot) = (TaskId(node.task), RobotId(node.robot));
+        let hash = parent.hash ^ member_hash(task, robot);
+        let Some(from) = &parent.schedule else {
+            return Some((alloc, None, hash));
+        };
+        let scheduler = &self.scheduler;
+        let schedule = timed(&mut self.scheduling, || {
+            scheduler
+                .prepare(&parent.alloc)
+                .and_then(|p| p.child(from, robot, task, 0))
+        });
+        Some((alloc, Some(schedule.ok()?), hash))
     }
 
     fn report_progress(&mut self) {
@@ -304,19 +436,23 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
         None
     }
 
-    /// A node whose traits are met: a solution once it has a (final,
+    /// An allocation whose traits are met: a solution once it has a (final,
     /// improved) schedule; None (pruned) when it has none.
-    fn complete(&mut self, node: Node) -> Option<(Allocation, Schedule)> {
+    fn complete(
+        &mut self,
+        alloc: Allocation,
+        schedule: Option<Schedule>,
+    ) -> Option<(Allocation, Schedule)> {
         let (scheduler, iterations) = (&self.scheduler, self.options.tabu.iterations);
-        let result = timed(&mut self.scheduling, || match &node.schedule {
+        let result = timed(&mut self.scheduling, || match &schedule {
             Some(s) => scheduler
-                .prepare(&node.alloc)
+                .prepare(&alloc)
                 .and_then(|p| p.improve(s, iterations)),
-            None => scheduler.schedule(&node.alloc),
+            None => scheduler.schedule(&alloc),
         });
-        self.stats.evaluated += u64::from(node.schedule.is_none());
+        self.stats.evaluated += u64::from(schedule.is_none());
         match result {
-            Ok(s) => Some((node.alloc, s)),
+            Ok(s) => Some((alloc, s)),
             Err(_) => {
                 self.stats.pruned_motion += 1;
                 None
@@ -326,89 +462,127 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
 
     /// Generates the node's new children, schedules them (ITAGS) and puts
     /// the feasible ones in the open list.
-    fn expand(&mut self, node: Node) {
+    fn expand(&mut self, alloc: Allocation, schedule: Option<Schedule>, hash: u64) {
         self.stats.expanded += 1;
-        let mut allocs = Vec::new();
+        let index = self.expanded.len() as u32;
         let mut candidates = Vec::new();
-        for (t, r) in children(self.problem, &node.alloc) {
-            let child = node.alloc.with(t, r);
-            if self.seen.contains(&child) {
+        for (t, r) in children(self.problem, &alloc) {
+            let child_hash = hash ^ member_hash(t, r);
+            let origin = Origin {
+                parent: index,
+                task: t.0,
+                robot: r.0,
+            };
+            let (expanded, problem) = (&self.expanded, self.problem);
+            let same = |o: Origin| {
+                let stored = match expanded.get(o.parent as usize) {
+                    Some(p) => p.alloc.with(TaskId(o.task), RobotId(o.robot)),
+                    // The node being expanded now, or the root.
+                    None if o.parent == index => alloc.with(TaskId(o.task), RobotId(o.robot)),
+                    None => Allocation::for_problem(problem),
+                };
+                stored == alloc.with(t, r)
+            };
+            if !self.seen.insert(child_hash, origin, same) {
                 self.stats.duplicates += 1;
                 continue;
             }
-            self.memory += seen_bytes(&child);
-            self.seen.insert(child.clone());
-            allocs.push(child);
+            self.memory += SEEN_BYTES;
             candidates.push((t, r));
         }
         self.stats.generated += candidates.len() as u64;
-        let results = self.schedule_children(&node, &candidates);
-        for (result, alloc) in results.into_iter().zip(allocs) {
-            self.push_child(alloc, result);
+        let (improved, makespans) = self.schedule_children(&alloc, schedule.as_ref(), &candidates);
+        let rows: Vec<f64> = (0..self.problem.tasks().len())
+            .map(|t| task_mismatch(self.problem, &alloc, TaskId::from(t)))
+            .collect();
+        for (&(t, r), makespan) in candidates.iter().zip(makespans) {
+            let row = task_mismatch_with(self.problem, &alloc, t, r);
+            // Summed afresh over the rows (not updated) so that a met
+            // allocation is exactly 0; only row t differs from the parent's.
+            let mismatch: f64 = rows
+                .iter()
+                .enumerate()
+                .map(|(i, &v)| if i == t.index() { row } else { v })
+                .sum();
+            self.push_child(index, t, r, mismatch, makespan);
         }
+        let entry = Expanded {
+            alloc,
+            schedule: improved,
+            hash,
+        };
+        self.memory += entry.bytes();
+        self.expanded.push(entry);
         self.stats.open_peak = self.stats.open_peak.max(self.open.len() as u64);
         self.stats.memory_peak = self.stats.memory_peak.max(self.memory);
     }
 
-    /// The schedule of each child (ITAGS), in parallel; the results come
-    /// back in candidate order whatever the number of threads. All None for
-    /// ITAGS_S, or when the parent cannot be prepared.
+    /// The parent's improved schedule and the makespan of each child's
+    /// (ITAGS), in parallel; the results come back in candidate order
+    /// whatever the number of threads. No schedule and all None for ITAGS_S,
+    /// or when the parent cannot be prepared.
     fn schedule_children(
         &mut self,
-        node: &Node,
+        alloc: &Allocation,
+        schedule: Option<&Schedule>,
         candidates: &[(TaskId, RobotId)],
-    ) -> Vec<Option<Result<Schedule, ()>>> {
+    ) -> (Option<Schedule>, Vec<Option<f64>>) {
         let none = || vec![None; candidates.len()];
-        let Some(parent) = &node.schedule else {
-            return none();
+        let Some(parent) = schedule else {
+            return (None, none());
         };
         let (scheduler, iterations) = (&self.scheduler, self.options.expand_iterations);
         timed(&mut self.scheduling, || {
-            let Ok(prepared) = scheduler.prepare(&node.alloc) else {
-                return none();
+            let Ok(prepared) = scheduler.prepare(alloc) else {
+                return (Some(parent.clone()), none());
             };
             let parent = prepared
                 .improve(parent, iterations)
                 .unwrap_or_else(|_| parent.clone());
-            candidates
+            let makespans = candidates
                 .par_iter()
-                .map(|&(t, r)| Some(prepared.child(&parent, r, t, 0).map_err(|_| ())))
-                .collect()
+                .map(|&(t, r)| prepared.child(&parent, r, t, 0).ok().map(|s| s.makespan))
+                .collect();
+            (Some(parent), makespans)
         })
     }
 
     /// A child into the open list, keyed by TETAQ (ITAGS) or APR (ITAGS_S);
     /// an ITAGS child without a schedule is pruned.
-    fn push_child(&mut self, alloc: Allocation, result: Option<Result<Schedule, ()>>) {
-        // Summed afresh (not updated) so that a met allocation is exactly 0.
-        let mismatch = trait_mismatch(self.problem, &alloc);
+    fn push_child(
+        &mut self,
+        parent: u32,
+        t: TaskId,
+        r: RobotId,
+        mismatch: f64,
+        makespan: Option<f64>,
+    ) {
         let a = apr_of(mismatch, self.total_required);
-        let (schedule, key) = match (self.options.sequential, result) {
-            (false, Some(Ok(s))) => {
+        let key = match (self.options.sequential, makespan) {
+            (false, Some(m)) => {
                 self.stats.evaluated += 1;
                 let (best, worst) = (self.stats.makespan_best, self.stats.makespan_worst);
-                let k = tetaq(self.options.alpha, a, nsq(s.makespan, best, worst));
-                (Some(s), k)
+                tetaq(self.options.alpha, a, nsq(m, best, worst))
             }
-            (false, _) => {
+            (false, None) => {
                 self.stats.evaluated += 1;
                 self.stats.pruned_motion += 1;
                 return;
             }
             // ITAGS_S: APR alone, no schedule until the traits are met.
-            (true, _) => (None, a),
+            (true, _) => a,
         };
         self.stats.best_apr = self.stats.best_apr.min(a);
         self.seq += 1;
-        let child = Node {
-            alloc,
-            schedule,
-            mismatch,
+        self.memory += NODE_BYTES;
+        self.open.push(Node {
             key,
             seq: self.seq,
-        };
-        self.memory += child.bytes();
-        self.open.push(child);
+            mismatch,
+            parent,
+            task: t.0,
+            robot: r.0,
+        });
     }
 
     /// The outcome: stats completed, the solution file written.

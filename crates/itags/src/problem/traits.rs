@@ -61,6 +61,30 @@ pub fn trait_unmet(
 /// trait's sum runs over the coalition in id order, as there; the
 /// coalition is only decoded once.
 pub fn task_mismatch(problem: &Problem, alloc: &Allocation, task: TaskId) -> f64 {
+    row_mismatch(problem, task, alloc.coalition(task))
+}
+
+/// [`task_mismatch`] of `alloc` with `extra` added to `task`'s coalition,
+/// without building that allocation (bit for bit the same number).
+pub fn task_mismatch_with(
+    problem: &Problem,
+    alloc: &Allocation,
+    task: TaskId,
+    extra: RobotId,
+) -> f64 {
+    let mut rest = alloc.coalition(task).filter(|&r| r != extra).peekable();
+    let mut extra = Some(extra);
+    // The coalition in id order, `extra` in its place.
+    let merged = std::iter::from_fn(move || match (extra, rest.peek()) {
+        (Some(e), Some(&r)) if r < e => rest.next(),
+        (Some(e), _) => extra.take().map(|_| e),
+        (None, _) => rest.next(),
+    });
+    row_mismatch(problem, task, merged)
+}
+
+/// The mismatch of `task` under a coalition given in id order.
+fn row_mismatch(problem: &Problem, task: TaskId, coalition: impl Iterator<Item = RobotId>) -> f64 {
     const ON_STACK: usize = 32;
     let traits = problem.traits().len();
     let need = problem.desired_traits().row(task.index());
@@ -74,7 +98,7 @@ pub fn task_mismatch(problem: &Problem, alloc: &Allocation, task: TaskId) -> f64
         &mut heap
     };
     // -0.0 is where an f64 sum starts, so these are the same sums.
-    for r in alloc.coalition(task) {
+    for r in coalition {
         for (h, v) in have.iter_mut().zip(q.row(r.index())) {
             *h += v;
         }
