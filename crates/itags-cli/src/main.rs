@@ -223,9 +223,10 @@ pub struct SolveArgs {
     /// Seconds per time step of the baselines (cfla, cfla2, ccf).
     #[arg(long, default_value = "1", value_parser = common::positive_seconds)]
     step: f64,
-    /// Limit on the memory the search holds, e.g. 4GiB or 500MB.
-    #[arg(long, value_parser = itags::solve::parse_bytes)]
-    memory_limit: Option<u64>,
+    /// Limit on memory, e.g. 4GiB or 500MB: on what the search holds, and
+    /// on the whole process's resident memory.
+    #[arg(long, default_value = "2GiB", value_parser = itags::solve::parse_bytes)]
+    memory_limit: u64,
     /// Seed of every random choice.
     #[arg(long)]
     seed: Option<u64>,

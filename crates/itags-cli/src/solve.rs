@@ -31,7 +31,8 @@ pub fn solve(args: &SolveArgs) -> ExitCode {
         options.time_limit = Some(std::time::Duration::from_secs_f64(t));
     }
     options.node_limit = args.node_limit.or(options.node_limit);
-    options.memory_limit = args.memory_limit.or(options.memory_limit);
+    options.memory_limit = Some(args.memory_limit);
+    options.resident_limit = Some(args.memory_limit);
     options.baseline_step = args.step;
     options.seed = args.seed.unwrap_or(options.seed);
     let algorithm = options.algorithm;

@@ -360,10 +360,17 @@ fn solve_prints_a_verified_solution_and_documented_exit_codes() {
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let reason = v["reason"].as_str().unwrap();
     assert!(
-        reason.starts_with("memory limit of 20.0 KiB reached"),
+        reason.starts_with("memory limit of 20.0 KiB reached: the"),
         "{reason}"
     );
-    assert!(v["stats"]["memory_peak_bytes"].as_u64().unwrap() > 20 << 10);
+    // Held against the search's own count and the process's resident
+    // memory (which is megabytes: the first expansion ends it).
+    if reason.contains("the search holds") {
+        assert!(v["stats"]["memory_peak_bytes"].as_u64().unwrap() > 20 << 10);
+    } else {
+        assert!(reason.contains("the process holds"), "{reason}");
+        assert_eq!(v["stats"]["nodes_expanded"], 1);
+    }
     let out = itags()
         .arg("solve")
         .arg(examples().join("tiny.json"))

@@ -21,6 +21,15 @@ pub enum ByteSizeError {
     Range(String),
 }
 
+/// The resident memory of this process (its RSS), in bytes, where the
+/// system tells (Linux: `/proc/self/status`); None elsewhere.
+pub fn resident_bytes() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmRSS:"))?;
+    let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib * 1024)
+}
+
 /// A byte count in words: `512 B`, `3.0 MiB`, `2.0 GiB`.
 pub fn bytes_text(n: u64) -> String {
     const UNITS: [&str; 4] = ["KiB", "MiB", "GiB", "TiB"];

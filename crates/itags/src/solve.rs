@@ -43,9 +43,12 @@ pub struct SolveOptions {
     pub node_limit: Option<u64>,
     /// Limit on nodes waiting in the open list (the searches).
     pub open_limit: Option<u64>,
-    /// Limit on the bytes the search holds; see
+    /// Limit on the bytes the search holds (deterministic); see
     /// [`SearchOptions::memory_limit`](crate::allocate::SearchOptions::memory_limit).
     pub memory_limit: Option<u64>,
+    /// Limit on the process's resident memory; see
+    /// [`SearchOptions::resident_limit`](crate::allocate::SearchOptions::resident_limit).
+    pub resident_limit: Option<u64>,
     /// The tabu search that orders each schedule (the searches).
     pub tabu: TabuParams,
     /// Tabu iterations spent on each node the search expands, so that its
@@ -68,6 +71,7 @@ impl Default for SolveOptions {
             node_limit: s.node_limit,
             open_limit: s.open_limit,
             memory_limit: s.memory_limit,
+            resident_limit: s.resident_limit,
             tabu: s.tabu,
             expand_iterations: s.expand_iterations,
             baseline_step: 1.0,
@@ -102,6 +106,7 @@ impl SolveOptions {
             node_limit: self.node_limit,
             open_limit: self.open_limit,
             memory_limit: self.memory_limit,
+            resident_limit: self.resident_limit,
             tabu: self.tabu,
             expand_iterations: self.expand_iterations,
         }

@@ -264,6 +264,30 @@ fn limits_end_the_run_with_a_status() {
     assert!(half.stats.expanded < 20);
     assert!(half.stats.memory_peak > full.memory_peak / 2);
     assert!(half.stats.memory_peak <= full.memory_peak);
+    assert!(why.contains("the search holds"), "{why}");
+
+    // The resident limit: this test process holds far more than 1 MiB, so
+    // the first expansion ends the run, naming the process's memory.
+    if cfg!(target_os = "linux") {
+        let tight = SolveOptions {
+            resident_limit: Some(1 << 20),
+            ..with(Some(20), None)
+        };
+        let r = Solver::new(&p, tight).solve();
+        assert_eq!(r.status, Status::Limit);
+        assert_eq!(r.stats.expanded, 1);
+        let why = r.reason.unwrap();
+        assert!(
+            why.contains("memory limit of 1.0 MiB reached: the process holds"),
+            "{why}"
+        );
+        // And a roomy one changes nothing.
+        let roomy = SolveOptions {
+            resident_limit: Some(1 << 40),
+            ..with(Some(20), None)
+        };
+        assert_eq!(Solver::new(&p, roomy).solve().stats.expanded, full.expanded);
+    }
 }
 
 #[test]

@@ -44,11 +44,17 @@ pub struct SearchOptions {
     pub node_limit: Option<u64>,
     /// Limit on nodes waiting in the open list.
     pub open_limit: Option<u64>,
-    /// Limit on the bytes the search holds: open nodes (allocation and
-    /// schedule) and the set of allocations seen, as estimated by counting
-    /// what each holds (heap plus inline size), not by asking the allocator,
-    /// so that the limit is deterministic.
+    /// Limit on the bytes the search holds: open nodes, the allocations
+    /// seen and the nodes expanded, counted as it stores them (heap plus
+    /// inline size), not by asking the allocator, so that the limit is
+    /// deterministic. Default 2 GiB.
     pub memory_limit: Option<u64>,
+    /// Limit on the whole process's resident memory, read after each
+    /// expansion: for a process that runs one search (the command line's
+    /// `solve` sets it to `--memory-limit`), so that it stays within about
+    /// this much whatever else it holds. Not deterministic. Default none: a
+    /// library cannot assume the process is its own.
+    pub resident_limit: Option<u64>,
     /// The tabu search that orders each schedule.
     pub tabu: TabuParams,
     /// Tabu iterations spent on each node the search expands, so that its
@@ -66,7 +72,8 @@ impl Default for SearchOptions {
             time_limit: None,
             node_limit: None,
             open_limit: Some(2_000_000),
-            memory_limit: None,
+            memory_limit: Some(2 << 30),
+            resident_limit: None,
             tabu: TabuParams::default(),
             expand_iterations: 10,
         }

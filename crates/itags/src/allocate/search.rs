@@ -11,7 +11,7 @@ use serde::Serialize;
 
 use super::heuristics::{apr_of, nsq, tetaq};
 use super::{Progress, SearchOptions, SearchOutcome, SearchStats};
-use crate::bytes::bytes_text;
+use crate::bytes::{bytes_text, resident_bytes};
 use crate::motion::Motion;
 use crate::problem::traits::{
     brought, task_mismatch, task_mismatch_with, total_required, trait_mismatch, trait_unmet, unmet,
@@ -417,13 +417,22 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
 
     /// The memory and open-list limits, checked after each expansion.
     fn limit_after_expanding(&self) -> Option<String> {
+        let (open, seen) = (self.open.len(), self.seen.len());
         if let Some(limit) = self.options.memory_limit.filter(|&n| self.memory > n) {
             return Some(format!(
-                "memory limit of {} reached ({} open nodes, {} allocations seen)",
+                "memory limit of {} reached: the search holds {} ({open} open nodes, {seen} allocations seen)",
                 bytes_text(limit),
-                self.open.len(),
-                self.seen.len()
+                bytes_text(self.memory),
             ));
+        }
+        if let Some(limit) = self.options.resident_limit {
+            if let Some(r) = resident_bytes().filter(|&r| r > limit) {
+                return Some(format!(
+                    "memory limit of {} reached: the process holds {} ({open} open nodes, {seen} allocations seen)",
+                    bytes_text(limit),
+                    bytes_text(r),
+                ));
+            }
         }
         if self
             .options
