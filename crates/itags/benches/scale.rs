@@ -11,10 +11,13 @@
 //! ```
 //!
 //! Sizes are `RxT` (robots x tasks); without any, 20x40 and 50x100. Named
-//! sizes run from the smallest up, and none runs after a smaller one
-//! failed. `--repeat` defaults to 3 up to 50x100 and to 1 above; the table
-//! gives the median. Limits per run: 300 s and 8 GiB (the search's own
-//! count of its bytes).
+//! sizes run from the smallest up, and none runs after a smaller one was
+//! not solved (stopped at a limit, say). `--repeat` defaults to 3 up to
+//! 50x100 and to 1 above; the table gives the median. Limits per run:
+//! 300 s and 8 GiB (the search's own count of its bytes). "seconds" is the
+//! wall time of `solve` alone (motion planning included; generation,
+//! validation and verification not). The bench exits non-zero only when a
+//! run crashed or the verifier rejected a solution.
 
 use std::process::{Command, ExitCode};
 use std::time::{Duration, Instant};
@@ -155,8 +158,10 @@ fn main() -> ExitCode {
 #[derive(Clone, Debug, Default)]
 struct Run {
     status: String,
-    /// Solved and the verifier found nothing wrong.
-    ok: bool,
+    /// Solved (not stopped at a limit, not infeasible).
+    solved: bool,
+    /// The verifier found nothing wrong (or there was nothing to verify).
+    verified: bool,
     makespan: Option<f64>,
     seconds: f64,
     scheduling: f64,
@@ -171,10 +176,11 @@ impl Run {
     fn line(&self) -> String {
         let opt = |v: Option<String>| v.unwrap_or_else(|| "n/a".to_string());
         format!(
-            "{RESULT} status={} ok={} makespan={} seconds={} scheduling={} expanded={} \
+            "{RESULT} status={} solved={} verified={} makespan={} seconds={} scheduling={} expanded={} \
              generated={} memory_peak={} rss={}",
             self.status,
-            self.ok,
+            self.solved,
+            self.verified,
             opt(self.makespan.map(|m| m.to_string())),
             self.seconds,
             self.scheduling,
@@ -191,7 +197,8 @@ impl Run {
             let (key, value) = field.split_once('=')?;
             match key {
                 "status" => run.status = value.to_string(),
-                "ok" => run.ok = value.parse().ok()?,
+                "solved" => run.solved = value.parse().ok()?,
+                "verified" => run.verified = value.parse().ok()?,
                 "makespan" => run.makespan = value.parse().ok(),
                 "seconds" => run.seconds = value.parse().ok()?,
                 "scheduling" => run.scheduling = value.parse().ok()?,
@@ -234,16 +241,24 @@ fn child(size: Size, args: &Args) -> ExitCode {
     if let Some(reason) = &outcome.reason {
         eprintln!("scale: {size}: {status}: {reason}");
     }
-    let violations = verify(&problem, &outcome.solution);
+    // Only a solution has a schedule to check; a limit is a result.
+    let solved = outcome.status == Status::Solved;
+    let violations = if solved {
+        verify(&problem, &outcome.solution)
+    } else {
+        Vec::new()
+    };
     for v in &violations {
         eprintln!("scale: {size}: verifier: {v}");
     }
-    if !violations.is_empty() {
+    let verified = violations.is_empty();
+    if !verified {
         status = "unverified".to_string();
     }
     let s = &outcome.stats;
     let run = Run {
-        ok: outcome.status == Status::Solved && violations.is_empty(),
+        solved,
+        verified,
         status,
         makespan: outcome.solution.makespan,
         seconds,
@@ -291,7 +306,10 @@ fn parent(args: &Args) -> ExitCode {
          | search memory peak | peak resident |"
     );
     println!("|---|---|---|---|---|---|---|---|---|");
+    // The first size not solved (later ones are skipped), and whether any
+    // run went wrong: a crash or a solution the verifier rejects.
     let mut failed: Option<Size> = None;
+    let mut broken = false;
     for size in sizes {
         if let Some(smaller) = failed {
             println!("| {size} | skipped ({smaller} failed) | | | | | | | |");
@@ -302,19 +320,21 @@ fn parent(args: &Args) -> ExitCode {
             .unwrap_or(if size.cells() <= SMALL { 3 } else { 1 });
         match measure(size, repeat, args) {
             Ok(runs) => {
-                if !runs.iter().all(|r| r.ok) {
+                if !runs.iter().all(|r| r.solved) {
                     failed = Some(size);
                 }
+                broken |= !runs.iter().all(|r| r.verified);
                 println!("{}", row(size, &runs));
             }
             Err(e) => {
                 eprintln!("scale: {size}: {e}");
                 println!("| {size} | error | | | | | | | |");
                 failed = Some(size);
+                broken = true;
             }
         }
     }
-    if failed.is_some() {
+    if broken {
         ExitCode::FAILURE
     } else {
         ExitCode::SUCCESS
@@ -322,7 +342,7 @@ fn parent(args: &Args) -> ExitCode {
 }
 
 /// `repeat` runs of `size`, each in a child process; stops at the first
-/// run that fails.
+/// run that is not solved.
 fn measure(size: Size, repeat: usize, args: &Args) -> Result<Vec<Run>, String> {
     let exe = std::env::current_exe().map_err(|e| format!("cannot find this binary: {e}"))?;
     let mut runs = Vec::new();
@@ -340,9 +360,9 @@ fn measure(size: Size, repeat: usize, args: &Args) -> Result<Vec<Run>, String> {
             "the run ended ({}) without a result",
             output.status
         ))?;
-        let ok = run.ok;
+        let solved = run.solved;
         runs.push(run);
-        if !ok {
+        if !solved {
             break;
         }
     }
