@@ -312,7 +312,7 @@ fn parent(args: &Args) -> ExitCode {
     let mut broken = false;
     for size in sizes {
         if let Some(smaller) = failed {
-            println!("| {size} | skipped ({smaller} failed) | | | | | | | |");
+            println!("| {size} | skipped ({smaller} not solved) | | | | | | | |");
             continue;
         }
         let repeat = args
