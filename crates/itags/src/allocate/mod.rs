@@ -42,7 +42,9 @@ pub struct SearchOptions {
     pub time_limit: Option<Duration>,
     /// Limit on expanded nodes.
     pub node_limit: Option<u64>,
-    /// Limit on nodes waiting in the open list.
+    /// Limit on nodes waiting in the open list. Default none: the memory
+    /// limit bounds the open list (a node is 40 bytes); experiments set
+    /// one to follow a protocol.
     pub open_limit: Option<u64>,
     /// Limit on the bytes the search holds: open nodes, the allocations
     /// seen and the nodes expanded, counted as it stores them (heap plus
@@ -71,7 +73,7 @@ impl Default for SearchOptions {
             seed: 0,
             time_limit: None,
             node_limit: None,
-            open_limit: Some(2_000_000),
+            open_limit: None,
             memory_limit: Some(2 << 30),
             resident_limit: None,
             tabu: TabuParams::default(),

@@ -222,8 +222,8 @@ pub struct SolverSpec {
     /// none.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub node_limit: Option<u64>,
-    /// `solver.open_limit`: limit on search nodes waiting in the open list,
-    /// which bounds the memory the search holds (>= 1); default 2,000,000.
+    /// `solver.open_limit`: limit on search nodes waiting in the open list
+    /// (>= 1); default none (the memory limit bounds them).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub open_limit: Option<u64>,
     /// `solver.seed`: seeds every random choice (the sampling planner), so
