@@ -1,11 +1,16 @@
 //! Scheduling a 20-robot, 40-task allocation: from scratch, and a child
 //! allocation (one more robot on one task) from its parent's schedule.
-//! Motion answers are memoised before timing, so this measures the
-//! scheduler, as the allocation search sees it after its first nodes.
+//! Then the path the allocation search really takes, on a 50-robot,
+//! 100-task icra2021 problem: `prepare` plus `Prepared::child(.., 0)` for
+//! every child of a node, and `Prepared::improve`. Motion answers are
+//! memoised before timing, so this measures the scheduler, as the
+//! allocation search sees it after its first nodes.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
+use itags::domain::icra2021::Icra2021;
 use itags::domain::random::{random_allocation, RandomProblem};
 use itags::motion::{Motion, PlannerKind};
+use itags::problem::traits::trait_unmet;
 use itags::problem::Allocation;
 use itags::problem::{Problem, RobotId, TaskId};
 use itags::schedule::{Scheduler, TabuParams};
@@ -94,5 +99,90 @@ fn schedule(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, schedule);
+/// A node as the search expands it: a 50 x 100 icra2021 problem, a random
+/// complete allocation with every fifth task's coalition emptied, and the
+/// children the search would generate (a robot on a task that lacks a trait
+/// the robot has).
+fn search_node() -> (Problem, Allocation, Vec<(TaskId, RobotId)>) {
+    let gen = Icra2021 {
+        robots: 50..=50,
+        tasks: 100..=100,
+        ..Icra2021::default()
+    };
+    let (problem, _) =
+        Problem::from_file(&gen.generate(5), None).expect("generated problems are valid");
+    let full = random_allocation(&problem, 5);
+    let mut parent = Allocation::for_problem(&problem);
+    for t in (0..problem.tasks().len()).filter(|t| t % 5 != 0) {
+        let t = TaskId::from(t);
+        for r in full.coalition(t) {
+            parent.assign(t, r);
+        }
+    }
+    let q = problem.robot_traits();
+    let mut children = Vec::new();
+    for t in (0..problem.tasks().len()).map(TaskId::from) {
+        let lacking: Vec<usize> = (0..problem.traits().len())
+            .filter(|&u| trait_unmet(&problem, t, parent.coalition(t), u) > 0.0)
+            .collect();
+        for r in (0..problem.robots().len()).map(RobotId::from) {
+            if !parent.has(t, r) && lacking.iter().any(|&u| q.get(r.index(), u) > 0.0) {
+                children.push((t, r));
+            }
+        }
+    }
+    (problem, parent, children)
+}
+
+fn search_path(c: &mut Criterion) {
+    let (problem, parent, children) = search_node();
+    let motion = Motion::new(&problem, PlannerKind::Visibility, 0);
+    let params = TabuParams::default();
+    let s = Scheduler::new(&problem, &motion, params);
+    let schedule = s.schedule(&parent).expect("icra2021 maps are connected");
+    let prepared = s.prepare(&parent).unwrap();
+    // The search improves the parent by `expand_iterations` (10) first.
+    let improved = prepared.improve(&schedule, 10).unwrap();
+    // Warm the motion memo with every child's queries.
+    let makespans: Vec<f64> = children
+        .iter()
+        .map(|&(t, r)| prepared.child(&improved, r, t, 0).unwrap().makespan)
+        .collect();
+    eprintln!(
+        "50 robots, 100 tasks, {} children: parent makespan {:.1} (improved {:.1}), \
+         children {:.1} to {:.1}",
+        children.len(),
+        schedule.makespan,
+        improved.makespan,
+        makespans.iter().copied().fold(f64::INFINITY, f64::min),
+        makespans.iter().copied().fold(0.0, f64::max),
+    );
+    let mut g = c.benchmark_group("search");
+    g.sample_size(20);
+    g.bench_function("children/50x100", |b| {
+        b.iter(|| {
+            let prepared = s.prepare(black_box(&parent)).unwrap();
+            children
+                .iter()
+                .map(|&(t, r)| prepared.child(&improved, r, t, 0).unwrap().makespan)
+                .sum::<f64>()
+        })
+    });
+    g.bench_function("prepare/50x100", |b| {
+        b.iter(|| s.prepare(black_box(&parent)).unwrap())
+    });
+    g.bench_function("improve_expand/50x100", |b| {
+        b.iter(|| prepared.improve(black_box(&schedule), 10).unwrap())
+    });
+    g.bench_function("improve_goal/50x100", |b| {
+        b.iter(|| {
+            prepared
+                .improve(black_box(&schedule), params.iterations)
+                .unwrap()
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, schedule, search_path);
 criterion_main!(benches);
