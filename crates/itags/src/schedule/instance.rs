@@ -111,80 +111,206 @@ impl<'a> Scheduler<'a> {
     }
 }
 
+/// What a forward pass reads of an allocation: an [`Instance`], or a
+/// [`Child`] of one (one more robot on one task).
+pub(super) trait View {
+    /// The scheduler (problem, mutex partners, tabu parameters).
+    fn s(&self) -> &Scheduler<'_>;
+    /// The members of task `t`, ascending.
+    fn members(&self, t: usize) -> &[usize];
+    /// The execution time of task `t`.
+    fn exec(&self, t: usize) -> f64;
+    /// Travel time of robot `r` from after `prev` (None: its start) to task
+    /// `t`, or why it cannot go.
+    fn leg(&self, r: usize, prev: Option<usize>, t: usize) -> Result<f64, ScheduleError>;
+}
+
+/// An instance with robot `r` added to task `t`, as a delta over its
+/// parent: only the task's members and execution time and the robot's
+/// slots and travel table differ, everything else is the parent's.
+pub(super) struct Child<'i, 's, 'a> {
+    base: &'i Instance<'s, 'a>,
+    t: usize,
+    r: usize,
+    members_t: Vec<usize>,
+    exec_t: f64,
+    slot_r: Vec<u32>,
+    count_r: usize,
+    legs_r: Vec<f64>,
+}
+
 impl<'s, 'a> Instance<'s, 'a> {
-    /// This instance with robot `r` added to task `t`: only the task's
-    /// execution time and the robot's travel table change.
-    pub(super) fn with_member(
+    /// This instance with robot `r` added to task `t` (None when `r` is
+    /// already a member: the child is this instance). The travel times the
+    /// parent knows are copied from its table, the others asked of the
+    /// motion layer exactly as [`Scheduler::instance`] does.
+    pub(super) fn child(
         &self,
         t: usize,
         r: usize,
-    ) -> Result<Instance<'s, 'a>, ScheduleError> {
-        let mut inst = Instance {
-            s: self.s,
-            members: self.members.clone(),
-            exec: self.exec.clone(),
-            slot: self.slot.clone(),
-            count: self.count.clone(),
-            legs: self.legs.clone(),
+    ) -> Result<Option<Child<'_, 's, 'a>>, ScheduleError> {
+        if self.members[t].contains(&r) {
+            return Ok(None);
+        }
+        let exec_t = self.exec[t].max(self.s.exec_time(r, t)?);
+        let mut members_t = Vec::with_capacity(self.members[t].len() + 1);
+        members_t.extend_from_slice(&self.members[t]);
+        members_t.insert(members_t.partition_point(|&x| x < r), r);
+        // The robot's tasks in task order, renumbered: t is its i0-th.
+        let mut slot_r = self.slot[r].clone();
+        let mut i0 = 0;
+        for (x, slot) in slot_r.iter_mut().enumerate() {
+            if *slot != 0 {
+                if x < t {
+                    i0 += 1;
+                } else {
+                    *slot += 1;
+                }
+            }
+        }
+        slot_r[t] = i0 as u32 + 1;
+        let k = self.count[r];
+        let mut own = vec![0usize; k + 1];
+        for (x, &slot) in slot_r.iter().enumerate() {
+            if slot != 0 {
+                own[slot as usize - 1] = x;
+            }
+        }
+        // The parent's index of the new i-th task (None: t itself).
+        let old = |i: usize| match i.cmp(&i0) {
+            std::cmp::Ordering::Less => Some(i),
+            std::cmp::Ordering::Equal => None,
+            std::cmp::Ordering::Greater => Some(i - 1),
         };
-        if inst.members[t].contains(&r) {
-            return Ok(inst);
+        let tasks = self.s.problem.tasks();
+        let at = self.s.problem.robots()[r].at.point;
+        let parent = &self.legs[r];
+        let mut legs_r = Vec::with_capacity((k + 2) * (k + 1));
+        for row in 0..k + 2 {
+            let (from, old_row) = match row {
+                0 => (at, Some(0)),
+                _ => (tasks[own[row - 1]].to.point, old(row - 1).map(|i| i + 1)),
+            };
+            for (col, &x) in own.iter().enumerate() {
+                legs_r.push(match (old_row, old(col)) {
+                    (Some(i), Some(j)) => parent[i * k + j],
+                    _ => self
+                        .s
+                        .travel(r, from, tasks[x].from.point)
+                        .unwrap_or(f64::NAN),
+                });
+            }
         }
-        inst.exec[t] = inst.exec[t].max(self.s.exec_time(r, t)?);
-        let m = &mut inst.members[t];
-        m.insert(m.partition_point(|&x| x < r), r);
-        // The robot's tasks in task order, renumbered.
-        let own: Vec<usize> = (0..inst.members.len())
-            .filter(|&x| inst.members[x].contains(&r))
-            .collect();
-        for (i, &x) in own.iter().enumerate() {
-            inst.slot[r][x] = i as u32 + 1;
-        }
-        inst.count[r] = own.len();
-        inst.legs[r] = self.s.legs_of(r, &own);
-        Ok(inst)
+        Ok(Some(Child {
+            base: self,
+            t,
+            r,
+            members_t,
+            exec_t,
+            slot_r,
+            count_r: k + 1,
+            legs_r,
+        }))
     }
 }
 
-impl Instance<'_, '_> {
-    /// Travel time of robot `r` from after `prev` (None: its start) to task
-    /// `t`, or why it cannot go.
-    pub(super) fn leg(
-        &self,
-        r: usize,
-        prev: Option<usize>,
-        t: usize,
-    ) -> Result<f64, ScheduleError> {
-        let row = prev.map_or(0, |x| self.slot[r][x] as usize);
-        let time = self.legs[r][row * self.count[r] + self.slot[r][t] as usize - 1];
-        if time.is_nan() {
-            let p = self.s.problem;
-            let from = prev.map_or(p.robots()[r].at.point, |x| p.tasks()[x].to.point);
-            let error = self
-                .s
-                .travel(r, from, p.tasks()[t].from.point)
-                .expect_err("NaN marks a failed motion query");
-            return Err(self.motion_error(r, prev, t, error));
-        }
-        Ok(time)
+impl View for Instance<'_, '_> {
+    fn s(&self) -> &Scheduler<'_> {
+        self.s
     }
+    fn members(&self, t: usize) -> &[usize] {
+        &self.members[t]
+    }
+    fn exec(&self, t: usize) -> f64 {
+        self.exec[t]
+    }
+    fn leg(&self, r: usize, prev: Option<usize>, t: usize) -> Result<f64, ScheduleError> {
+        leg_in(
+            self.s,
+            &self.slot[r],
+            self.count[r],
+            &self.legs[r],
+            r,
+            prev,
+            t,
+        )
+    }
+}
 
-    fn motion_error(
-        &self,
-        r: usize,
-        prev: Option<usize>,
-        t: usize,
-        error: MotionError,
-    ) -> ScheduleError {
-        let p = self.s.problem;
-        ScheduleError::Motion {
-            robot: p.robots()[r].name.clone(),
-            from: match prev {
-                None => format!("its start {}", p.point(p.robots()[r].at.point)),
-                Some(x) => format!("the end of task \"{}\"", p.tasks()[x].name),
-            },
-            to: format!("task \"{}\"", p.tasks()[t].name),
-            error,
+impl View for Child<'_, '_, '_> {
+    fn s(&self) -> &Scheduler<'_> {
+        self.base.s
+    }
+    fn members(&self, t: usize) -> &[usize] {
+        if t == self.t {
+            &self.members_t
+        } else {
+            &self.base.members[t]
         }
+    }
+    fn exec(&self, t: usize) -> f64 {
+        if t == self.t {
+            self.exec_t
+        } else {
+            self.base.exec[t]
+        }
+    }
+    fn leg(&self, r: usize, prev: Option<usize>, t: usize) -> Result<f64, ScheduleError> {
+        if r == self.r {
+            leg_in(
+                self.base.s,
+                &self.slot_r,
+                self.count_r,
+                &self.legs_r,
+                r,
+                prev,
+                t,
+            )
+        } else {
+            self.base.leg(r, prev, t)
+        }
+    }
+}
+
+/// Robot `r`'s leg from after `prev` to `t` in its table (`slot`, `count`,
+/// `legs`, see [`Instance`]), or why it cannot go.
+fn leg_in(
+    s: &Scheduler,
+    slot: &[u32],
+    count: usize,
+    legs: &[f64],
+    r: usize,
+    prev: Option<usize>,
+    t: usize,
+) -> Result<f64, ScheduleError> {
+    let row = prev.map_or(0, |x| slot[x] as usize);
+    let time = legs[row * count + slot[t] as usize - 1];
+    if time.is_nan() {
+        let p = s.problem;
+        let from = prev.map_or(p.robots()[r].at.point, |x| p.tasks()[x].to.point);
+        let error = s
+            .travel(r, from, p.tasks()[t].from.point)
+            .expect_err("NaN marks a failed motion query");
+        return Err(motion_error(s, r, prev, t, error));
+    }
+    Ok(time)
+}
+
+fn motion_error(
+    s: &Scheduler,
+    r: usize,
+    prev: Option<usize>,
+    t: usize,
+    error: MotionError,
+) -> ScheduleError {
+    let p = s.problem;
+    ScheduleError::Motion {
+        robot: p.robots()[r].name.clone(),
+        from: match prev {
+            None => format!("its start {}", p.point(p.robots()[r].at.point)),
+            Some(x) => format!("the end of task \"{}\"", p.tasks()[x].name),
+        },
+        to: format!("task \"{}\"", p.tasks()[t].name),
+        error,
     }
 }

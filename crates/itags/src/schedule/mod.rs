@@ -144,7 +144,7 @@ impl<'a> Scheduler<'a> {
     pub fn schedule(&self, alloc: &Allocation) -> Result<Schedule, ScheduleError> {
         let inst = self.instance(alloc)?;
         let order = inst.list_order()?;
-        inst.tabu(order, self.params.iterations)
+        tabu::tabu(&inst, &order, self.params.iterations)
     }
 
     /// The schedule of `parent_alloc` plus `robot` on `task`, from the
@@ -227,10 +227,8 @@ impl Prepared<'_, '_> {
         schedule: &Schedule,
         iterations: usize,
     ) -> Result<Schedule, ScheduleError> {
-        self.0.tabu(
-            schedule.order.iter().map(|t| t.index()).collect(),
-            iterations,
-        )
+        let order: Vec<usize> = schedule.order.iter().map(|t| t.index()).collect();
+        tabu::tabu(&self.0, &order, iterations)
     }
 
     /// The schedule of this allocation plus `robot` on `task`, from this
@@ -243,43 +241,10 @@ impl Prepared<'_, '_> {
         task: TaskId,
         iterations: usize,
     ) -> Result<Schedule, ScheduleError> {
-        let inst = self.0.with_member(task.index(), robot.index())?;
-        let t = task.index();
-        let order: Vec<usize> = parent.order.iter().map(|x| x.index()).collect();
-        // Candidate orders: the parent's, and the task moved just before each
-        // task of the robot, or after its last one.
-        let robot_tasks: Vec<usize> = order
-            .iter()
-            .copied()
-            .filter(|&x| x != t && inst.members[x].contains(&robot.index()))
-            .collect();
-        let mut candidates = vec![order.clone()];
-        for &x in &robot_tasks {
-            if let Some(o) = inst.move_before(&order, t, x) {
-                candidates.push(o);
-            }
+        let (t, r) = (task.index(), robot.index());
+        match self.0.child(t, r)? {
+            Some(inst) => tabu::child(&inst, parent, r, t, iterations),
+            None => tabu::child(&self.0, parent, r, t, iterations),
         }
-        if let Some(&last) = robot_tasks.last() {
-            if let Some(o) = inst.move_after(&order, t, last) {
-                candidates.push(o);
-            }
-        }
-        let mut best: Option<(f64, Vec<usize>)> = None;
-        for o in candidates {
-            let limit = best.as_ref().map_or(f64::INFINITY, |b| b.0);
-            if let Some(pass) = inst.forward_within(&o, limit)? {
-                best = Some((pass.makespan, o));
-            }
-        }
-        let (makespan, order) = best.expect("the parent's order is a candidate");
-        // More robots only add constraints: under any order the child is no
-        // shorter than the parent, so an insertion that keeps the parent's
-        // makespan is as good as the parent's search could give.
-        let iterations = if makespan <= parent.makespan {
-            0
-        } else {
-            iterations
-        };
-        inst.tabu(order, iterations)
     }
 }

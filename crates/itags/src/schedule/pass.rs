@@ -1,7 +1,9 @@
 //! The forward pass over one order: earliest times and the makespan, as the
 //! longest-path pass over the order's constraint DAG, and its critical path.
+//! Passes write into a [`Pass`] that is reused from pass to pass, so the
+//! search over orders allocates nothing per pass.
 
-use super::instance::Instance;
+use super::instance::View;
 use super::ScheduleError;
 
 /// What fixed a task's start, for the critical path.
@@ -14,95 +16,115 @@ enum Bound {
     Robot(usize, Option<usize>),
 }
 
+/// The result of a forward pass, and the buffers of the next one.
+#[derive(Default)]
 pub(super) struct Pass {
+    /// Position of each task in the order.
+    pub(super) pos: Vec<usize>,
+    free: Vec<f64>,
+    last: Vec<Option<usize>>,
     pub(super) start: Vec<f64>,
     pub(super) end: Vec<f64>,
     bound: Vec<Bound>,
     pub(super) makespan: f64,
 }
 
-impl Instance<'_, '_> {
-    /// Earliest times under `order` (a linear extension of precedence).
-    pub(super) fn forward(&self, order: &[usize]) -> Result<Pass, ScheduleError> {
-        Ok(self
-            .forward_within(order, f64::INFINITY)?
-            .expect("no limit"))
+/// Earliest times under `order` (a linear extension of precedence) into
+/// `pass`, giving up (false, `pass` then holds nothing of use) as soon as
+/// some task ends at or after `limit`: such an order cannot beat a makespan
+/// of `limit`.
+pub(super) fn forward_within<V: View>(
+    v: &V,
+    order: &[usize],
+    limit: f64,
+    pass: &mut Pass,
+) -> Result<bool, ScheduleError> {
+    let s = v.s();
+    let p = s.problem;
+    let n = order.len();
+    let Pass {
+        pos,
+        free,
+        last,
+        start,
+        end,
+        bound,
+        makespan,
+    } = pass;
+    reset(pos, n, 0);
+    for (i, &t) in order.iter().enumerate() {
+        pos[t] = i;
     }
-
-    /// [`Instance::forward`], giving up (None) as soon as some task ends at
-    /// or after `limit`: such an order cannot beat a makespan of `limit`.
-    pub(super) fn forward_within(
-        &self,
-        order: &[usize],
-        limit: f64,
-    ) -> Result<Option<Pass>, ScheduleError> {
-        let p = self.s.problem;
-        let n = order.len();
-        let mut pos = vec![0usize; n];
-        for (i, &t) in order.iter().enumerate() {
-            pos[t] = i;
-        }
-        let robots = p.robots().len();
-        let mut free = vec![0.0f64; robots];
-        let mut last: Vec<Option<usize>> = vec![None; robots];
-        let (mut start, mut end) = (vec![0.0f64; n], vec![0.0f64; n]);
-        let mut bound = vec![Bound::Zero; n];
-        for &t in order {
-            let (mut s, mut b) = (0.0f64, Bound::Zero);
-            for &a in p.network().predecessors(t) {
-                if end[a] > s {
-                    (s, b) = (end[a], Bound::Precedence(a));
-                }
-            }
-            for &m in &self.s.mutex[t] {
-                if pos[m] < pos[t] && end[m] > s {
-                    (s, b) = (end[m], Bound::Mutex(m));
-                }
-            }
-            for &r in &self.members[t] {
-                let arrive = free[r] + self.leg(r, last[r], t)?;
-                if arrive > s {
-                    (s, b) = (arrive, Bound::Robot(r, last[r]));
-                }
-            }
-            start[t] = s;
-            end[t] = s + self.exec[t];
-            if end[t] >= limit {
-                return Ok(None);
-            }
-            bound[t] = b;
-            for &r in &self.members[t] {
-                free[r] = end[t];
-                last[r] = Some(t);
+    let robots = p.robots().len();
+    reset(free, robots, 0.0);
+    reset(last, robots, None);
+    reset(start, n, 0.0);
+    reset(end, n, 0.0);
+    reset(bound, n, Bound::Zero);
+    for &t in order {
+        let (mut st, mut b) = (0.0f64, Bound::Zero);
+        for &a in p.network().predecessors(t) {
+            if end[a] > st {
+                (st, b) = (end[a], Bound::Precedence(a));
             }
         }
-        let makespan = end.iter().copied().fold(0.0, f64::max);
-        Ok(Some(Pass {
-            start,
-            end,
-            bound,
-            makespan,
-        }))
+        for &m in &s.mutex[t] {
+            if pos[m] < pos[t] && end[m] > st {
+                (st, b) = (end[m], Bound::Mutex(m));
+            }
+        }
+        let members = v.members(t);
+        for &r in members {
+            let arrive = free[r] + v.leg(r, last[r], t)?;
+            if arrive > st {
+                (st, b) = (arrive, Bound::Robot(r, last[r]));
+            }
+        }
+        start[t] = st;
+        end[t] = st + v.exec(t);
+        if end[t] >= limit {
+            return Ok(false);
+        }
+        bound[t] = b;
+        for &r in members {
+            free[r] = end[t];
+            last[r] = Some(t);
+        }
     }
+    *makespan = end.iter().copied().fold(0.0, f64::max);
+    Ok(true)
+}
 
-    /// The disjunctive arcs (earlier task, later task) on the critical path.
-    pub(super) fn critical_disjunctions(&self, pass: &Pass) -> Vec<(usize, usize)> {
-        let Some(mut t) = (0..pass.end.len())
-            .max_by(|&a, &b| pass.end[a].total_cmp(&pass.end[b]).then(b.cmp(&a)))
-        else {
-            return Vec::new();
-        };
-        let mut arcs = Vec::new();
-        loop {
-            match pass.bound[t] {
-                Bound::Zero | Bound::Robot(_, None) => break,
-                Bound::Precedence(a) => t = a,
-                Bound::Mutex(a) | Bound::Robot(_, Some(a)) => {
-                    arcs.push((a, t));
-                    t = a;
-                }
+/// `buf` as `n` copies of `value`, keeping its allocation.
+fn reset<T: Clone>(buf: &mut Vec<T>, n: usize, value: T) {
+    buf.clear();
+    buf.resize(n, value);
+}
+
+/// Earliest times under `order`, in a pass of its own.
+pub(super) fn forward<V: View>(v: &V, order: &[usize]) -> Result<Pass, ScheduleError> {
+    let mut pass = Pass::default();
+    forward_within(v, order, f64::INFINITY, &mut pass)?;
+    Ok(pass)
+}
+
+/// The disjunctive arcs (earlier task, later task) on the critical path of
+/// `pass`, into `arcs`.
+pub(super) fn critical_disjunctions(pass: &Pass, arcs: &mut Vec<(usize, usize)>) {
+    arcs.clear();
+    let Some(mut t) =
+        (0..pass.end.len()).max_by(|&a, &b| pass.end[a].total_cmp(&pass.end[b]).then(b.cmp(&a)))
+    else {
+        return;
+    };
+    loop {
+        match pass.bound[t] {
+            Bound::Zero | Bound::Robot(_, None) => break,
+            Bound::Precedence(a) => t = a,
+            Bound::Mutex(a) | Bound::Robot(_, Some(a)) => {
+                arcs.push((a, t));
+                t = a;
             }
         }
-        arcs
     }
 }
