@@ -141,9 +141,10 @@ pub(super) struct Child<'i, 's, 'a> {
 
 impl<'s, 'a> Instance<'s, 'a> {
     /// This instance with robot `r` added to task `t` (None when `r` is
-    /// already a member: the child is this instance). The travel times the
-    /// parent knows are copied from its table, the others asked of the
-    /// motion layer exactly as [`Scheduler::instance`] does.
+    /// already a member: the child is this instance). The robot's travel
+    /// table is asked of the motion layer afresh, exactly as
+    /// [`Scheduler::instance`] does, so the motion counters stay as they
+    /// were (copying the parent's entries would skip those memo hits).
     pub(super) fn child(
         &self,
         t: usize,
@@ -176,31 +177,7 @@ impl<'s, 'a> Instance<'s, 'a> {
                 own[slot as usize - 1] = x;
             }
         }
-        // The parent's index of the new i-th task (None: t itself).
-        let old = |i: usize| match i.cmp(&i0) {
-            std::cmp::Ordering::Less => Some(i),
-            std::cmp::Ordering::Equal => None,
-            std::cmp::Ordering::Greater => Some(i - 1),
-        };
-        let tasks = self.s.problem.tasks();
-        let at = self.s.problem.robots()[r].at.point;
-        let parent = &self.legs[r];
-        let mut legs_r = Vec::with_capacity((k + 2) * (k + 1));
-        for row in 0..k + 2 {
-            let (from, old_row) = match row {
-                0 => (at, Some(0)),
-                _ => (tasks[own[row - 1]].to.point, old(row - 1).map(|i| i + 1)),
-            };
-            for (col, &x) in own.iter().enumerate() {
-                legs_r.push(match (old_row, old(col)) {
-                    (Some(i), Some(j)) => parent[i * k + j],
-                    _ => self
-                        .s
-                        .travel(r, from, tasks[x].from.point)
-                        .unwrap_or(f64::NAN),
-                });
-            }
-        }
+        let legs_r = self.s.legs_of(r, &own);
         Ok(Some(Child {
             base: self,
             t,
