@@ -246,6 +246,7 @@ pub(super) fn run(
         root_schedule: None,
         memory: 0,
         seq: 0,
+        last_generated: 0,
         progress,
         last_report: Instant::now(),
     };
@@ -274,6 +275,8 @@ struct Search<'a, F> {
     memory: u64,
     /// The number of the last node generated (ties break to the earliest).
     seq: u64,
+    /// Children the last expansion generated.
+    last_generated: usize,
     progress: F,
     last_report: Instant,
 }
@@ -426,9 +429,21 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
             ));
         }
         if let Some(limit) = self.options.resident_limit {
-            if let Some(r) = resident_bytes().filter(|&r| r > limit) {
+            // What the next expansion may add at once when the open list or
+            // the seen table grows (both double), so the process does not
+            // overshoot the limit in between two checks.
+            let ahead = self.growth_ahead(self.last_generated);
+            if let Some(r) = resident_bytes().filter(|&r| r.saturating_add(ahead) > limit) {
+                let growth = if r > limit {
+                    String::new()
+                } else {
+                    format!(
+                        ", and growing its tables would take {} more",
+                        bytes_text(ahead)
+                    )
+                };
                 return Some(format!(
-                    "memory limit of {} reached: the process holds {} ({open} open nodes, {seen} allocations seen)",
+                    "memory limit of {} reached: the process holds {}{growth} ({open} open nodes, {seen} allocations seen)",
                     bytes_text(limit),
                     bytes_text(r),
                 ));
@@ -443,6 +458,21 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
             return Some(format!("open list limit of {n} nodes reached"));
         }
         None
+    }
+
+    /// Bytes the open list's and the seen table's next growth would
+    /// allocate if `next` more nodes came (a growing table or heap briefly
+    /// holds its old and new storage both).
+    fn growth_ahead(&self, next: usize) -> u64 {
+        let mut extra = 0;
+        if self.open.len() + next > self.open.capacity() {
+            extra += 2 * self.open.capacity().max(next) as u64 * NODE_BYTES;
+        }
+        let table = &self.seen.first;
+        if table.len() + next > table.capacity() {
+            extra += 2 * table.capacity().max(next) as u64 * SEEN_BYTES;
+        }
+        extra
     }
 
     /// An allocation whose traits are met: a solution once it has a (final,
@@ -500,6 +530,7 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
             candidates.push((t, r));
         }
         self.stats.generated += candidates.len() as u64;
+        self.last_generated = candidates.len();
         let (improved, makespans) = self.schedule_children(&alloc, schedule.as_ref(), &candidates);
         let rows: Vec<f64> = (0..self.problem.tasks().len())
             .map(|t| task_mismatch(self.problem, &alloc, TaskId::from(t)))
