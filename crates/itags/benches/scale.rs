@@ -24,6 +24,7 @@ use std::time::{Duration, Instant};
 
 use itags::domain::icra2021::Icra2021;
 use itags::solve::{bytes_text, parse_bytes};
+use itags::stats::median;
 use itags::{solve, verify, Problem, SolveOptions, Status};
 
 /// The seed of every problem (issue 12's measurements).
@@ -370,16 +371,6 @@ fn measure(size: Size, repeat: usize, args: &Args) -> Result<Vec<Run>, String> {
         eprintln!("scale: {size}: runs differ in nodes expanded (a limit cut one short?)");
     }
     Ok(runs)
-}
-
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    let n = v.len();
-    if n % 2 == 1 {
-        v[n / 2]
-    } else {
-        (v[n / 2 - 1] + v[n / 2]) / 2.0
-    }
 }
 
 /// The table row of `runs` (at least one): median times, the last run's

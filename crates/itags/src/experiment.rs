@@ -18,6 +18,7 @@ use strum::{Display, EnumIter, EnumString, IntoStaticStr};
 use crate::names::{unknown, UnknownName};
 use crate::problem::Problem;
 use crate::solve::{Algorithm, SolveOptions, Solver, Status};
+use crate::stats::median;
 
 /// A named solver configuration.
 #[derive(Clone, Debug, PartialEq)]
@@ -234,19 +235,6 @@ const METRICS: &[(&str, Metric)] = &[
     ("nodes expanded", |r| r.nodes_expanded as f64),
     ("nodes generated", |r| r.nodes_generated as f64),
 ];
-
-fn median(mut v: Vec<f64>) -> f64 {
-    if v.is_empty() {
-        return f64::NAN;
-    }
-    v.sort_by(f64::total_cmp);
-    let n = v.len();
-    if n % 2 == 1 {
-        v[n / 2]
-    } else {
-        (v[n / 2 - 1] + v[n / 2]) / 2.0
-    }
-}
 
 /// Configurations in first-seen order.
 fn configs_of(records: &[Record]) -> Vec<&str> {

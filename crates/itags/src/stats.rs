@@ -120,6 +120,28 @@ fn normal_two_sided(z: f64) -> f64 {
     chi_square_upper(z * z, 1.0)
 }
 
+/// The median of `v` (the mean of the middle two for an even count; NaN
+/// when empty).
+///
+/// ```
+/// use itags::stats::median;
+/// assert_eq!(median(vec![3.0, 1.0, 2.0]), 2.0);
+/// assert_eq!(median(vec![4.0, 1.0, 2.0, 3.0]), 2.5);
+/// assert!(median(vec![]).is_nan());
+/// ```
+pub fn median(mut v: Vec<f64>) -> f64 {
+    if v.is_empty() {
+        return f64::NAN;
+    }
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        (v[n / 2 - 1] + v[n / 2]) / 2.0
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -28,10 +28,7 @@ struct Node {
     key: f64,
     seq: u64,
     mismatch: f64,
-    /// Index into `Search::expanded`, or [`ROOT`].
-    parent: u32,
-    task: u32,
-    robot: u32,
+    origin: Origin,
 }
 
 /// The parent of the root, which has none.
@@ -90,13 +87,35 @@ fn member_hash(task: TaskId, robot: RobotId) -> u64 {
     z ^ (z >> 31)
 }
 
-/// Where an allocation of the seen set came from: its parent's allocation
-/// plus one member (the root: no parent).
+/// Where an allocation came from: its parent's (an expanded node's)
+/// allocation plus one member. The root's parent is [`ROOT`].
 #[derive(Clone, Copy)]
 struct Origin {
+    /// Index into `Search::expanded`, or [`ROOT`].
     parent: u32,
     task: u32,
     robot: u32,
+}
+
+impl Origin {
+    const ROOT: Origin = Origin {
+        parent: ROOT,
+        task: 0,
+        robot: 0,
+    };
+
+    fn member(self) -> (TaskId, RobotId) {
+        (TaskId(self.task), RobotId(self.robot))
+    }
+
+    /// The allocation this origin stands for.
+    fn allocation(self, expanded: &[Expanded], problem: &Problem) -> Allocation {
+        let (task, robot) = self.member();
+        match expanded.get(self.parent as usize) {
+            Some(p) => p.alloc.with(task, robot),
+            None => Allocation::for_problem(problem),
+        }
+    }
 }
 
 /// A hasher that passes a `u64` key through: the keys are Zobrist hashes,
@@ -333,31 +352,16 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
             self.root_schedule = Some(s.map_err(|e| e.to_string())?);
         }
         let mismatch = trait_mismatch(self.problem, &alloc);
-        let root = Origin {
-            parent: ROOT,
-            task: 0,
-            robot: 0,
-        };
-        self.seen.insert(0, root, |_| false);
+        self.seen.insert(0, Origin::ROOT, |_| false);
         self.memory = SEEN_BYTES + NODE_BYTES;
         self.open.push(Node {
             key: 0.0,
             seq: self.seq,
             mismatch,
-            parent: ROOT,
-            task: 0,
-            robot: 0,
+            origin: Origin::ROOT,
         });
         self.stats.best_apr = apr_of(mismatch, self.total_required);
         Ok(())
-    }
-
-    /// The allocation of an origin: its parent's plus its member.
-    fn allocation_of(&self, parent: u32, task: u32, robot: u32) -> Allocation {
-        match self.expanded.get(parent as usize) {
-            Some(p) => p.alloc.with(TaskId(task), RobotId(robot)),
-            None => Allocation::for_problem(self.problem),
-        }
     }
 
     /// A popped node's allocation, schedule (ITAGS: scheduled again from its
@@ -365,11 +369,11 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
     /// schedule cannot be made (it could when the node was generated, so
     /// this does not happen).
     fn rebuild(&mut self, node: &Node) -> Option<(Allocation, Option<Schedule>, u64)> {
-        let alloc = self.allocation_of(node.parent, node.task, node.robot);
-        let Some(parent) = self.expanded.get(node.parent as usize) else {
+        let alloc = node.origin.allocation(&self.expanded, self.problem);
+        let Some(parent) = self.expanded.get(node.origin.parent as usize) else {
             return Some((alloc, self.root_schedule.clone(), 0));
         };
-        let (task, robot) = (TaskId(node.task), RobotId(node.robot));
+        let (task, robot) = node.origin.member();
         let hash = parent.hash ^ member_hash(task, robot);
         let Some(from) = &parent.schedule else {
             return Some((alloc, None, hash));
@@ -504,25 +508,24 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
     fn expand(&mut self, alloc: Allocation, schedule: Option<Schedule>, hash: u64) {
         self.stats.expanded += 1;
         let index = self.expanded.len() as u32;
+        // In the arena first, so that its children's origins resolve; the
+        // schedule its children start from is set once it is improved.
+        self.expanded.push(Expanded {
+            alloc,
+            schedule: None,
+            hash,
+        });
+        let (expanded, problem) = (&self.expanded, self.problem);
+        let alloc = &expanded[index as usize].alloc;
         let mut candidates = Vec::new();
-        for (t, r) in children(self.problem, &alloc) {
-            let child_hash = hash ^ member_hash(t, r);
+        for (t, r) in children(problem, alloc) {
             let origin = Origin {
                 parent: index,
                 task: t.0,
                 robot: r.0,
             };
-            let (expanded, problem) = (&self.expanded, self.problem);
-            let same = |o: Origin| {
-                let stored = match expanded.get(o.parent as usize) {
-                    Some(p) => p.alloc.with(TaskId(o.task), RobotId(o.robot)),
-                    // The node being expanded now, or the root.
-                    None if o.parent == index => alloc.with(TaskId(o.task), RobotId(o.robot)),
-                    None => Allocation::for_problem(problem),
-                };
-                stored == alloc.with(t, r)
-            };
-            if !self.seen.insert(child_hash, origin, same) {
+            let same = |o: Origin| o.allocation(expanded, problem) == alloc.with(t, r);
+            if !self.seen.insert(hash ^ member_hash(t, r), origin, same) {
                 self.stats.duplicates += 1;
                 continue;
             }
@@ -531,12 +534,23 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
         }
         self.stats.generated += candidates.len() as u64;
         self.last_generated = candidates.len();
-        let (improved, makespans) = self.schedule_children(&alloc, schedule.as_ref(), &candidates);
-        let rows: Vec<f64> = (0..self.problem.tasks().len())
-            .map(|t| task_mismatch(self.problem, &alloc, TaskId::from(t)))
+        let alloc = &self.expanded[index as usize].alloc;
+        let (improved, makespans) = schedule_children(
+            &self.scheduler,
+            self.options.expand_iterations,
+            &mut self.scheduling,
+            alloc,
+            schedule.as_ref(),
+            &candidates,
+        );
+        let rows: Vec<f64> = (0..problem.tasks().len())
+            .map(|t| task_mismatch(problem, alloc, TaskId::from(t)))
             .collect();
-        for (&(t, r), makespan) in candidates.iter().zip(makespans) {
-            let row = task_mismatch_with(self.problem, &alloc, t, r);
+        let child_rows: Vec<f64> = candidates
+            .iter()
+            .map(|&(t, r)| task_mismatch_with(problem, alloc, t, r))
+            .collect();
+        for ((&(t, r), makespan), row) in candidates.iter().zip(makespans).zip(child_rows) {
             // Summed afresh over the rows (not updated) so that a met
             // allocation is exactly 0; only row t differs from the parent's.
             let mismatch: f64 = rows
@@ -546,45 +560,11 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
                 .sum();
             self.push_child(index, t, r, mismatch, makespan);
         }
-        let entry = Expanded {
-            alloc,
-            schedule: improved,
-            hash,
-        };
+        let entry = &mut self.expanded[index as usize];
+        entry.schedule = improved;
         self.memory += entry.bytes();
-        self.expanded.push(entry);
         self.stats.open_peak = self.stats.open_peak.max(self.open.len() as u64);
         self.stats.memory_peak = self.stats.memory_peak.max(self.memory);
-    }
-
-    /// The parent's improved schedule and the makespan of each child's
-    /// (ITAGS), in parallel; the results come back in candidate order
-    /// whatever the number of threads. No schedule and all None for ITAGS_S,
-    /// or when the parent cannot be prepared.
-    fn schedule_children(
-        &mut self,
-        alloc: &Allocation,
-        schedule: Option<&Schedule>,
-        candidates: &[(TaskId, RobotId)],
-    ) -> (Option<Schedule>, Vec<Option<f64>>) {
-        let none = || vec![None; candidates.len()];
-        let Some(parent) = schedule else {
-            return (None, none());
-        };
-        let (scheduler, iterations) = (&self.scheduler, self.options.expand_iterations);
-        timed(&mut self.scheduling, || {
-            let Ok(prepared) = scheduler.prepare(alloc) else {
-                return (Some(parent.clone()), none());
-            };
-            let parent = prepared
-                .improve(parent, iterations)
-                .unwrap_or_else(|_| parent.clone());
-            let makespans = candidates
-                .par_iter()
-                .map(|&(t, r)| prepared.child(&parent, r, t, 0).ok().map(|s| s.makespan))
-                .collect();
-            (Some(parent), makespans)
-        })
     }
 
     /// A child into the open list, keyed by TETAQ (ITAGS) or APR (ITAGS_S);
@@ -619,9 +599,11 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
             key,
             seq: self.seq,
             mismatch,
-            parent,
-            task: t.0,
-            robot: r.0,
+            origin: Origin {
+                parent,
+                task: t.0,
+                robot: r.0,
+            },
         });
     }
 
@@ -667,6 +649,37 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
             solution: file,
         }
     }
+}
+
+/// The parent's improved schedule and the makespan of each child's
+/// (ITAGS), in parallel; the results come back in candidate order whatever
+/// the number of threads, and the seconds go to `scheduling`. No schedule
+/// and all None for ITAGS_S, or when the parent cannot be prepared.
+fn schedule_children(
+    scheduler: &Scheduler,
+    iterations: usize,
+    scheduling: &mut f64,
+    alloc: &Allocation,
+    schedule: Option<&Schedule>,
+    candidates: &[(TaskId, RobotId)],
+) -> (Option<Schedule>, Vec<Option<f64>>) {
+    let none = || vec![None; candidates.len()];
+    let Some(parent) = schedule else {
+        return (None, none());
+    };
+    timed(scheduling, || {
+        let Ok(prepared) = scheduler.prepare(alloc) else {
+            return (Some(parent.clone()), none());
+        };
+        let parent = prepared
+            .improve(parent, iterations)
+            .unwrap_or_else(|_| parent.clone());
+        let makespans = candidates
+            .par_iter()
+            .map(|&(t, r)| prepared.child(&parent, r, t, 0).ok().map(|s| s.makespan))
+            .collect();
+        (Some(parent), makespans)
+    })
 }
 
 /// A solution file's `stats`: the options, then the measurements.
