@@ -1,6 +1,8 @@
 //! The scheduler on cases worked out by hand, and against the optimum over
 //! every task order on many random small instances.
 
+mod common;
+
 use itags::domain::random::{random_allocation, RandomProblem};
 use itags::motion::{Motion, PlannerKind};
 use itags::problem::Allocation;
@@ -342,4 +344,87 @@ fn every_schedule_passes_the_verifier() {
         }
     }
     assert!(checked >= 150, "only {checked} schedules checked");
+}
+
+#[test]
+fn estimates_by_hand() {
+    // r1 at the origin, r2 at (20, 0), speed 1; A at (10, 0), B at (20, 0),
+    // 1 s each. The parent (A: r1, B: r2) has order [B, A]: B [0, 1],
+    // A [10, 11], makespan 11.
+    let tasks = [
+        ("A", 1.0, [10.0, 0.0], [10.0, 0.0]),
+        ("B", 1.0, [20.0, 0.0], [20.0, 0.0]),
+    ];
+    let robots = [("r1", 1.0, [0.0, 0.0]), ("r2", 1.0, [20.0, 0.0])];
+    let p = problem(&robots, &tasks, &[], &[]);
+    let motion = Motion::new(&p, PlannerKind::Straight, 0);
+    let s = Scheduler::new(&p, &motion, TabuParams::default());
+    let parent = alloc(&p, &[("A", "r1"), ("B", "r2")]);
+    let schedule = s.schedule(&parent).unwrap();
+    assert_eq!(schedule.makespan, 11.0);
+    let prepared = s.prepare(&parent).unwrap();
+    let estimates = prepared.estimator(&schedule).unwrap();
+    let (a, b) = (p.task_by_name("A").unwrap(), p.task_by_name("B").unwrap());
+    let (r1, r2) = (
+        p.robot_by_name("r1").unwrap(),
+        p.robot_by_name("r2").unwrap(),
+    );
+    // r2 onto A after B: it arrives at 1 + 10, so A [11, 12]; exact, and as
+    // good as the child's own schedule.
+    assert_eq!(estimates.makespan(r2, a).unwrap(), 12.0);
+    assert_eq!(prepared.child(&schedule, r2, a, 0).unwrap().makespan, 12.0);
+    // r1 onto B before A (the parent's order): B [20, 21], then back to A,
+    // 10 s away: A [31, 32]. The child's own schedule does A first:
+    // A [10, 11], B [21, 22]; the estimate is only an upper bound.
+    assert_eq!(estimates.makespan(r1, b).unwrap(), 32.0);
+    assert_eq!(prepared.child(&schedule, r1, b, 0).unwrap().makespan, 22.0);
+    // A member already: the parent's makespan.
+    assert_eq!(estimates.makespan(r1, a).unwrap(), 11.0);
+}
+
+/// The estimate of a child is exactly the larger of the parent's makespan
+/// and the child's makespan under the parent's order (so it bounds what
+/// scheduling the child gives): on many random problems, every child.
+#[test]
+fn estimates_against_the_parents_order_on_random_instances() {
+    let (mut children, mut exact) = (0, 0);
+    for seed in 0..200u64 {
+        let p = common::random_problem(500 + seed, 2..6, 2..9);
+        let motion = Motion::new(&p, PlannerKind::Visibility, 0);
+        let s = Scheduler::new(&p, &motion, TabuParams::default());
+        let a = random_allocation(&p, seed);
+        let Ok(schedule) = s.schedule(&a) else {
+            continue;
+        };
+        let prepared = s.prepare(&a).unwrap();
+        let estimates = prepared.estimator(&schedule).unwrap();
+        for t in (0..p.tasks().len()).map(TaskId::from) {
+            for r in (0..p.robots().len()).map(itags::problem::RobotId::from) {
+                if a.has(t, r) {
+                    continue;
+                }
+                let child = a.with(t, r);
+                let Ok(in_order) = s.prepare(&child).and_then(|c| c.improve(&schedule, 0)) else {
+                    assert!(
+                        estimates.makespan(r, t).is_err()
+                            || prepared.child(&schedule, r, t, 0).is_err()
+                    );
+                    continue;
+                };
+                assert_eq!(in_order.order, schedule.order, "no tabu moves");
+                let estimate = estimates.makespan(r, t).unwrap();
+                let expected = schedule.makespan.max(in_order.makespan);
+                assert!(
+                    (estimate - expected).abs() <= 1e-9 * expected.max(1.0),
+                    "seed {seed}, robot {r:?} on task {t:?}: estimate {estimate}, expected {expected}"
+                );
+                let scheduled = prepared.child(&schedule, r, t, 0).unwrap().makespan;
+                assert!(scheduled <= estimate + 1e-9 * estimate.max(1.0));
+                children += 1;
+                exact += usize::from(scheduled >= estimate - 1e-9 * estimate.max(1.0));
+            }
+        }
+    }
+    eprintln!("estimate = scheduled makespan on {exact}/{children} children");
+    assert!(children >= 1000, "only {children} children compared");
 }

@@ -34,14 +34,14 @@ impl<'a> Scheduler<'a> {
     }
 
     /// Travel time of robot `r` between two points.
-    fn travel(&self, r: usize, a: PointId, b: PointId) -> Result<f64, MotionError> {
+    pub(super) fn travel(&self, r: usize, a: PointId, b: PointId) -> Result<f64, MotionError> {
         let (species, speed) = self.species(r);
         Ok(self.motion.length(species, a, b)? / speed)
     }
 
     /// The execution time of task `t` for robot `r` alone: the duration
     /// plus its path from `from` to `to`.
-    fn exec_time(&self, r: usize, t: usize) -> Result<f64, ScheduleError> {
+    pub(super) fn exec_time(&self, r: usize, t: usize) -> Result<f64, ScheduleError> {
         let task = &self.problem.tasks()[t];
         let time = self
             .travel(r, task.from.point, task.to.point)
@@ -268,26 +268,29 @@ fn leg_in(
         let error = s
             .travel(r, from, p.tasks()[t].from.point)
             .expect_err("NaN marks a failed motion query");
-        return Err(motion_error(s, r, prev, t, error));
+        return Err(s.motion_error(r, prev, t, error));
     }
     Ok(time)
 }
 
-fn motion_error(
-    s: &Scheduler,
-    r: usize,
-    prev: Option<usize>,
-    t: usize,
-    error: MotionError,
-) -> ScheduleError {
-    let p = s.problem;
-    ScheduleError::Motion {
-        robot: p.robots()[r].name.clone(),
-        from: match prev {
-            None => format!("its start {}", p.point(p.robots()[r].at.point)),
-            Some(x) => format!("the end of task \"{}\"", p.tasks()[x].name),
-        },
-        to: format!("task \"{}\"", p.tasks()[t].name),
-        error,
+impl Scheduler<'_> {
+    /// Robot `r` cannot go from after `prev` (None: its start) to task `t`.
+    pub(super) fn motion_error(
+        &self,
+        r: usize,
+        prev: Option<usize>,
+        t: usize,
+        error: MotionError,
+    ) -> ScheduleError {
+        let p = self.problem;
+        ScheduleError::Motion {
+            robot: p.robots()[r].name.clone(),
+            from: match prev {
+                None => format!("its start {}", p.point(p.robots()[r].at.point)),
+                Some(x) => format!("the end of task \"{}\"", p.tasks()[x].name),
+            },
+            to: format!("task \"{}\"", p.tasks()[t].name),
+            error,
+        }
     }
 }

@@ -29,6 +29,7 @@
 //! travel tables), `pass.rs` (the forward pass and critical path), `tabu.rs`
 //! (list scheduling, moves, tabu search, the exhaustive reference).
 
+mod estimate;
 mod instance;
 mod pass;
 pub mod solution;
@@ -38,6 +39,7 @@ mod tabu;
 #[doc(hidden)]
 pub use tabu::optimal_makespan;
 
+pub use estimate::Estimator;
 use instance::Instance;
 
 use crate::motion::{Motion, MotionError};
@@ -220,7 +222,7 @@ pub fn longest_path_bound(p: &Problem) -> f64 {
 /// An allocation ready for repeated scheduling (see [`Scheduler::prepare`]).
 pub struct Prepared<'s, 'a>(Instance<'s, 'a>);
 
-impl Prepared<'_, '_> {
+impl<'s, 'a> Prepared<'s, 'a> {
     /// Improves `schedule` (of this allocation) by tabu search from its order.
     pub fn improve(
         &self,
@@ -229,6 +231,15 @@ impl Prepared<'_, '_> {
     ) -> Result<Schedule, ScheduleError> {
         let order: Vec<usize> = schedule.order.iter().map(|t| t.index()).collect();
         tabu::tabu(&self.0, &order, iterations)
+    }
+
+    /// Upper bounds on the makespans of this allocation's children, read
+    /// off `schedule` (of this allocation) without scheduling them.
+    pub fn estimator<'p>(
+        &'p self,
+        schedule: &'p Schedule,
+    ) -> Result<Estimator<'p, 's, 'a>, ScheduleError> {
+        Estimator::new(&self.0, schedule)
     }
 
     /// The schedule of this allocation plus `robot` on `task`, from this
