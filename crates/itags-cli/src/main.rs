@@ -227,6 +227,11 @@ pub struct SolveArgs {
     /// on the whole process's resident memory.
     #[arg(long, default_value = "2GiB", value_parser = itags::solve::parse_bytes)]
     memory_limit: u64,
+    /// Which children ITAGS schedules as it generates them: all (the
+    /// paper's algorithm), or the best N by an estimate from their
+    /// parent's schedule, the others when they are popped.
+    #[arg(long, default_value_t = itags::solve::Evaluate::DEFAULT)]
+    evaluate: itags::solve::Evaluate,
     /// Seed of every random choice.
     #[arg(long)]
     seed: Option<u64>,

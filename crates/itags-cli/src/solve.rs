@@ -33,6 +33,7 @@ pub fn solve(args: &SolveArgs) -> ExitCode {
     options.node_limit = args.node_limit.or(options.node_limit);
     options.memory_limit = Some(args.memory_limit);
     options.resident_limit = Some(args.memory_limit);
+    options.evaluate = args.evaluate;
     options.baseline_step = args.step;
     options.seed = args.seed.unwrap_or(options.seed);
     let algorithm = options.algorithm;

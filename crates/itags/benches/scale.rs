@@ -7,7 +7,7 @@
 //!
 //! ```text
 //! cargo bench -p itags --bench scale -- [SIZES...] [--repeat N]
-//!     [--time-limit SECONDS] [--memory-limit BYTES]
+//!     [--time-limit SECONDS] [--memory-limit BYTES] [--evaluate all|K]
 //! ```
 //!
 //! Sizes are `RxT` (robots x tasks); without any, 20x40 and 50x100. Named
@@ -16,14 +16,15 @@
 //! 50x100 and to 1 above; the table gives the median. Limits per run:
 //! 300 s and 8 GiB (the search's own count of its bytes). "seconds" is the
 //! wall time of `solve` alone (motion planning included; generation,
-//! validation and verification not). The bench exits non-zero only when a
+//! validation and verification not). `--evaluate` is the solver's (default
+//! its default); "evaluated" counts the children scheduled. The bench exits non-zero only when a
 //! run crashed or the verifier rejected a solution.
 
 use std::process::{Command, ExitCode};
 use std::time::{Duration, Instant};
 
 use itags::domain::icra2021::Icra2021;
-use itags::solve::{bytes_text, parse_bytes};
+use itags::solve::{bytes_text, parse_bytes, Evaluate};
 use itags::stats::median;
 use itags::{solve, verify, Problem, SolveOptions, Status};
 
@@ -75,6 +76,7 @@ struct Args {
     repeat: Option<usize>,
     time_limit: f64,
     memory_limit: u64,
+    evaluate: Evaluate,
     /// Run one solve and print its result line (the child).
     one: Option<Size>,
     /// `cargo bench` passes `--bench`; `cargo test --benches` does not.
@@ -88,6 +90,7 @@ fn parse_args(args: impl Iterator<Item = String>) -> Result<Args, String> {
         repeat: None,
         time_limit: DEFAULT_TIME_LIMIT,
         memory_limit: DEFAULT_MEMORY_LIMIT,
+        evaluate: Evaluate::DEFAULT,
         one: None,
         bench: false,
     };
@@ -114,6 +117,12 @@ fn parse_args(args: impl Iterator<Item = String>) -> Result<Args, String> {
                 let m = value("--memory-limit")?;
                 a.memory_limit = parse_bytes(&m).map_err(|e| e.to_string())?;
             }
+            "--evaluate" => {
+                let e = value("--evaluate")?;
+                a.evaluate = e
+                    .parse()
+                    .map_err(|e: itags::solve::EvaluateError| e.to_string())?;
+            }
             "--one" => {
                 let s = value("--one")?;
                 a.one = Some(Size::parse(&s).ok_or(format!("--one {s}: not a size RxT"))?);
@@ -135,7 +144,7 @@ fn main() -> ExitCode {
             eprintln!("scale: {e}");
             eprintln!(
                 "usage: cargo bench -p itags --bench scale -- [RxT...] [--repeat N] \
-                 [--time-limit SECONDS] [--memory-limit BYTES]"
+                 [--time-limit SECONDS] [--memory-limit BYTES] [--evaluate all|K]"
             );
             return ExitCode::from(2);
         }
@@ -168,6 +177,7 @@ struct Run {
     scheduling: f64,
     expanded: u64,
     generated: u64,
+    evaluated: u64,
     memory_peak: u64,
     /// Peak resident memory (VmHWM), where the system says.
     rss: Option<u64>,
@@ -178,7 +188,7 @@ impl Run {
         let opt = |v: Option<String>| v.unwrap_or_else(|| "n/a".to_string());
         format!(
             "{RESULT} status={} solved={} verified={} makespan={} seconds={} scheduling={} expanded={} \
-             generated={} memory_peak={} rss={}",
+             generated={} evaluated={} memory_peak={} rss={}",
             self.status,
             self.solved,
             self.verified,
@@ -187,6 +197,7 @@ impl Run {
             self.scheduling,
             self.expanded,
             self.generated,
+            self.evaluated,
             self.memory_peak,
             opt(self.rss.map(|r| r.to_string())),
         )
@@ -205,6 +216,7 @@ impl Run {
                 "scheduling" => run.scheduling = value.parse().ok()?,
                 "expanded" => run.expanded = value.parse().ok()?,
                 "generated" => run.generated = value.parse().ok()?,
+                "evaluated" => run.evaluated = value.parse().ok()?,
                 "memory_peak" => run.memory_peak = value.parse().ok()?,
                 "rss" => run.rss = value.parse().ok(),
                 _ => return None,
@@ -233,6 +245,7 @@ fn child(size: Size, args: &Args) -> ExitCode {
         alpha: ALPHA,
         time_limit: Some(Duration::from_secs_f64(args.time_limit)),
         memory_limit: Some(args.memory_limit),
+        evaluate: args.evaluate,
         ..SolveOptions::from_problem(&problem)
     };
     let start = Instant::now();
@@ -266,6 +279,7 @@ fn child(size: Size, args: &Args) -> ExitCode {
         scheduling: s.scheduling_seconds,
         expanded: s.expanded,
         generated: s.generated,
+        evaluated: s.evaluated,
         memory_peak: s.memory_peak,
         rss: peak_resident(),
     };
@@ -298,22 +312,23 @@ fn parent(args: &Args) -> ExitCode {
     sizes.sort();
     sizes.dedup();
     eprintln!(
-        "scale: icra2021 seed {SEED}, ITAGS alpha {ALPHA}, limits {} s and {} per run",
+        "scale: icra2021 seed {SEED}, ITAGS alpha {ALPHA}, evaluate {}, limits {} s and {} per run",
+        args.evaluate,
         args.time_limit,
         bytes_text(args.memory_limit)
     );
     println!(
         "| size | status | makespan | seconds | scheduling s | expanded | generated \
-         | search memory peak | peak resident |"
+         | evaluated | search memory peak | peak resident |"
     );
-    println!("|---|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|---|");
     // The first size not solved (later ones are skipped), and whether any
     // run went wrong: a crash or a solution the verifier rejects.
     let mut failed: Option<Size> = None;
     let mut broken = false;
     for size in sizes {
         if let Some(smaller) = failed {
-            println!("| {size} | skipped ({smaller} not solved) | | | | | | | |");
+            println!("| {size} | skipped ({smaller} not solved) | | | | | | | | |");
             continue;
         }
         let repeat = args
@@ -329,7 +344,7 @@ fn parent(args: &Args) -> ExitCode {
             }
             Err(e) => {
                 eprintln!("scale: {size}: {e}");
-                println!("| {size} | error | | | | | | | |");
+                println!("| {size} | error | | | | | | | | |");
                 failed = Some(size);
                 broken = true;
             }
@@ -353,6 +368,7 @@ fn measure(size: Size, repeat: usize, args: &Args) -> Result<Vec<Run>, String> {
             .args(["--one", &size.to_string()])
             .args(["--time-limit", &args.time_limit.to_string()])
             .args(["--memory-limit", &args.memory_limit.to_string()])
+            .args(["--evaluate", &args.evaluate.to_string()])
             .stderr(std::process::Stdio::inherit())
             .output()
             .map_err(|e| format!("cannot run {}: {e}", exe.display()))?;
@@ -382,11 +398,12 @@ fn row(size: Size, runs: &[Run]) -> String {
     let memory_peak = runs.iter().map(|r| r.memory_peak).max().unwrap_or(0);
     let rss = runs.iter().map(|r| r.rss).max().flatten();
     format!(
-        "| {size} | {} | {} | {seconds:.3} | {scheduling:.3} | {} | {} | {} | {} |",
+        "| {size} | {} | {} | {seconds:.3} | {scheduling:.3} | {} | {} | {} | {} | {} |",
         last.status,
         last.makespan.map_or("-".to_string(), |m| format!("{m:.1}")),
         last.expanded,
         last.generated,
+        last.evaluated,
         bytes_text(memory_peak),
         rss.map_or("n/a".to_string(), bytes_text),
     )

@@ -16,7 +16,7 @@
 use std::time::Duration;
 
 use crate::allocate::{search, search_with, SearchOptions};
-pub use crate::allocate::{Progress, SearchStats};
+pub use crate::allocate::{Evaluate, EvaluateError, Progress, SearchStats};
 use crate::baselines::{self, Baseline, BaselineOptions};
 pub use crate::bytes::{bytes_text, parse_bytes, ByteSizeError};
 use crate::motion::Motion;
@@ -54,6 +54,9 @@ pub struct SolveOptions {
     /// Tabu iterations spent on each node the search expands, so that its
     /// children start from a good order.
     pub expand_iterations: usize,
+    /// Which children ITAGS schedules as it generates them (see
+    /// [`Evaluate`]).
+    pub evaluate: Evaluate,
     /// Seconds per time step of the baselines (CFLA, CFLA2, CCF); travel
     /// and work are rounded up to whole steps.
     pub baseline_step: f64,
@@ -74,6 +77,7 @@ impl Default for SolveOptions {
             resident_limit: s.resident_limit,
             tabu: s.tabu,
             expand_iterations: s.expand_iterations,
+            evaluate: s.evaluate,
             baseline_step: 1.0,
         }
     }
@@ -109,6 +113,7 @@ impl SolveOptions {
             resident_limit: self.resident_limit,
             tabu: self.tabu,
             expand_iterations: self.expand_iterations,
+            evaluate: self.evaluate,
         }
     }
 }

@@ -2,15 +2,15 @@
 //! coalitions are found, limits and infeasibility end runs cleanly, and the
 //! result does not depend on the number of threads.
 
+mod common;
+
 use std::time::Duration;
 
 use itags::domain::random::RandomProblem;
 use itags::motion::PlannerKind;
 use itags::problem::Problem;
 use itags::solution::verify;
-use itags::solve::{Algorithm, SolveOptions, Solver, Status};
-use rand::{Rng, SeedableRng};
-use rand_pcg::Pcg64Mcg;
+use itags::solve::{Algorithm, Evaluate, SolveOptions, Solver, Status};
 
 fn parse(v: serde_json::Value) -> Problem {
     Problem::parse(&v.to_string(), None)
@@ -22,18 +22,7 @@ fn parse(v: serde_json::Value) -> Problem {
 fn every_solution_verifies_on_200_random_problems() {
     let (mut solved, mut limited) = (0, 0);
     for seed in 0..200u64 {
-        let mut rng = Pcg64Mcg::seed_from_u64(seed);
-        let params = RandomProblem {
-            robots: rng.gen_range(2..7),
-            tasks: rng.gen_range(1..8),
-            traits: rng.gen_range(1..4),
-            cells: [0, 4, 6][seed as usize % 3],
-            building_density: 0.3,
-            precedence_density: 0.2,
-            mutex_pairs: rng.gen_range(0..2),
-            ..RandomProblem::default()
-        };
-        let (problem, _) = Problem::from_file(&params.generate(seed), None).unwrap();
+        let problem = common::random_problem(seed, 2..7, 1..8);
         for algorithm in [Algorithm::Itags, Algorithm::Sequential] {
             for alpha in [0.0, 0.25, 0.5, 0.75, 1.0] {
                 if algorithm == Algorithm::Sequential && alpha != 0.5 {
@@ -300,16 +289,27 @@ fn same_result_whatever_the_number_of_threads() {
         ..RandomProblem::default()
     };
     let (p, _) = Problem::from_file(&params.generate(9), None).unwrap();
-    let run = |threads: usize| {
+    for evaluate in [Evaluate::All, Evaluate::Best(3)] {
+        let one = same_result_run(&p, evaluate, 1);
+        assert_eq!(one, same_result_run(&p, evaluate, 2));
+        assert_eq!(one, same_result_run(&p, evaluate, 3));
+        assert!(one.contains("\"status\": \"solved\""));
+    }
+}
+
+/// The solution file of one run on `threads` threads, without its timings.
+fn same_result_run(p: &Problem, evaluate: Evaluate, threads: usize) -> String {
+    {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
             .build()
             .unwrap();
         pool.install(|| {
             let mut o = Solver::new(
-                &p,
+                p,
                 SolveOptions {
                     alpha: 0.5,
+                    evaluate,
                     ..SolveOptions::default()
                 },
             )
@@ -324,11 +324,79 @@ fn same_result_whatever_the_number_of_threads() {
             }
             itags::problem::to_pretty_json(&o.solution)
         })
-    };
-    let one = run(1);
-    assert_eq!(one, run(2));
-    assert_eq!(one, run(3));
-    assert!(one.contains("\"status\": \"solved\""));
+    }
+}
+
+/// Deferred evaluation (children keyed on an estimate, scheduled when
+/// popped) on many random problems: every solution verifies, the search
+/// stays complete, it schedules fewer children than the paper's algorithm,
+/// and when every child fits in the batch it is the paper's algorithm.
+#[test]
+fn deferred_evaluation_on_random_problems() {
+    let (mut runs, mut solved, mut solved_all) = (0, 0, 0);
+    let (mut estimated, mut fewer, mut compared) = (0, 0, 0);
+    for seed in 0..120u64 {
+        let problem = common::random_problem(7000 + seed, 3..8, 2..9);
+        let alpha = [0.5, 0.75][seed as usize % 2];
+        let run = |evaluate| {
+            let options = SolveOptions {
+                alpha,
+                evaluate,
+                seed,
+                node_limit: Some(3000),
+                ..SolveOptions::default()
+            };
+            Solver::new(&problem, options).solve()
+        };
+        let all = run(Evaluate::All);
+        assert_eq!(all.stats.estimated, 0);
+        if all.status != Status::Solved {
+            assert_eq!(all.status, Status::Limit, "seed {seed}: {:?}", all.reason);
+            continue;
+        }
+        solved_all += 1;
+        // A batch larger than any expansion: exactly the paper's algorithm.
+        let big = run(Evaluate::Best(1 << 20));
+        assert_eq!(big.allocation, all.allocation, "seed {seed}");
+        assert_eq!(big.schedule, all.schedule, "seed {seed}");
+        assert_eq!(big.stats.evaluated, all.stats.evaluated);
+        for k in [0, 2] {
+            let o = run(Evaluate::Best(k));
+            runs += 1;
+            if o.status == Status::Limit {
+                continue;
+            }
+            assert_eq!(
+                o.status,
+                Status::Solved,
+                "seed {seed}, best {k}: {:?}",
+                o.reason
+            );
+            let v = verify(&problem, &o.solution);
+            assert!(v.is_empty(), "seed {seed}, best {k}: {v:#?}");
+            assert_eq!(o.solution.stats["evaluate"], k as u64);
+            assert_eq!(o.solution.stats["nodes_estimated"], o.stats.estimated);
+            solved += 1;
+            estimated += u64::from(o.stats.estimated > 0);
+            if all.stats.generated > all.stats.expanded * 2 {
+                compared += 1;
+                fewer += u64::from(o.stats.evaluated < all.stats.evaluated);
+            }
+        }
+    }
+    eprintln!(
+        "paper's algorithm solved {solved_all}; deferred {solved} of {runs}, {estimated} with estimates; fewer evaluations in {fewer} of {compared}"
+    );
+    assert!(solved_all >= 100, "only {solved_all} solved");
+    assert!(
+        solved * 100 >= runs * 95,
+        "deferred solved only {solved} of {runs}"
+    );
+    assert!(estimated * 10 >= solved * 8, "{estimated} of {solved}");
+    assert!(
+        fewer * 10 >= compared * 8,
+        "fewer evaluations in only {fewer} of {compared}"
+    );
 }
 
 /// A planner of the user's own: on an open map, every move goes by a

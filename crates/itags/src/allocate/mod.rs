@@ -14,7 +14,9 @@
 //! assert!(itags::solution::verify(&problem, &outcome.solution).is_empty());
 //! ```
 
+mod children;
 pub mod heuristics;
+mod nodes;
 mod search;
 
 use std::time::{Duration, Instant};
@@ -62,6 +64,8 @@ pub struct SearchOptions {
     /// Tabu iterations spent on each node the search expands, so that its
     /// children start from a good order.
     pub expand_iterations: usize,
+    /// Which children are scheduled as they are generated (ITAGS).
+    pub evaluate: Evaluate,
 }
 
 impl Default for SearchOptions {
@@ -78,6 +82,74 @@ impl Default for SearchOptions {
             resident_limit: None,
             tabu: TabuParams::default(),
             expand_iterations: 10,
+            evaluate: Evaluate::DEFAULT,
+        }
+    }
+}
+
+/// Which children of an expanded node ITAGS schedules as it generates them.
+///
+/// Every child gets a cheap upper bound on its makespan from its parent's
+/// schedule (see [`Estimator`](crate::schedule::Estimator)); with
+/// `Best(k)` the `k` best children by that estimate (and any the estimate
+/// cannot bound) are scheduled at once, the others wait in the open list on
+/// their estimate and are scheduled when popped, before anything is done
+/// with them. No answer is ever given on an estimate. Since the estimate is
+/// an upper bound, a child popped on it keys no worse once scheduled.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Evaluate {
+    /// Every child, as it is generated: the paper's algorithm.
+    All,
+    /// The best `k` by estimate; `Best(0)` schedules only what is popped.
+    Best(usize),
+}
+
+impl Evaluate {
+    /// The default: chosen by measurement, see docs/performance.md.
+    pub const DEFAULT: Evaluate = Evaluate::Best(256);
+}
+
+impl Default for Evaluate {
+    fn default() -> Self {
+        Evaluate::DEFAULT
+    }
+}
+
+impl std::fmt::Display for Evaluate {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Evaluate::All => f.write_str("all"),
+            Evaluate::Best(k) => write!(f, "{k}"),
+        }
+    }
+}
+
+/// An `--evaluate` value that is neither `all` nor a number.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error(
+    "unknown child evaluation {0:?}: say \"all\" or how many children to schedule at once, e.g. 256"
+)]
+pub struct EvaluateError(String);
+
+impl std::str::FromStr for Evaluate {
+    type Err = EvaluateError;
+    fn from_str(text: &str) -> Result<Self, Self::Err> {
+        match text.trim() {
+            "all" => Ok(Evaluate::All),
+            t => t
+                .parse()
+                .map(Evaluate::Best)
+                .map_err(|_| EvaluateError(text.to_string())),
+        }
+    }
+}
+
+/// `"all"`, or the number of children.
+impl Serialize for Evaluate {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        match self {
+            Evaluate::All => s.serialize_str("all"),
+            Evaluate::Best(k) => s.serialize_u64(*k as u64),
         }
     }
 }
@@ -100,9 +172,14 @@ pub struct SearchStats {
     /// Children generated (new allocations, duplicates excluded).
     #[serde(rename = "nodes_generated")]
     pub generated: u64,
-    /// Children scheduled (ITAGS) or allocations scheduled (ITAGS_S).
+    /// Children scheduled (ITAGS: when generated, or when popped after
+    /// waiting on an estimate) or allocations scheduled (ITAGS_S).
     #[serde(rename = "nodes_evaluated")]
     pub evaluated: u64,
+    /// Children that went into the open list on an estimate of their
+    /// makespan (see [`Evaluate`]).
+    #[serde(rename = "nodes_estimated")]
+    pub estimated: u64,
     /// Children already seen.
     #[serde(rename = "nodes_duplicate")]
     pub duplicates: u64,

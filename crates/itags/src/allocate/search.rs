@@ -2,197 +2,24 @@
 //! sequential variant.
 
 use std::cmp::Ordering;
-use std::collections::{BinaryHeap, HashMap};
-use std::hash::{BuildHasherDefault, Hasher};
+use std::collections::BinaryHeap;
 use std::time::Instant;
 
-use rayon::prelude::*;
 use serde::Serialize;
 
+use super::children::{children, schedule_children, timed, Expansion, Makespan};
 use super::heuristics::{apr_of, nsq, tetaq};
-use super::{Progress, SearchOptions, SearchOutcome, SearchStats};
+use super::nodes::{member_hash, Expanded, Node, Origin, Seen, NODE_BYTES, SEEN_BYTES};
+use super::{Evaluate, Progress, SearchOptions, SearchOutcome, SearchStats};
 use crate::bytes::{bytes_text, resident_bytes};
 use crate::motion::Motion;
 use crate::problem::traits::{
-    brought, task_mismatch, task_mismatch_with, total_required, trait_mismatch, trait_unmet, unmet,
+    brought, task_mismatch, task_mismatch_with, total_required, trait_mismatch, unmet,
 };
 use crate::problem::{Algorithm, Allocation, PlannerKind, Problem, RobotId, TaskId};
 use crate::schedule::solution::{solution_file, unsolved_file};
 use crate::schedule::{Schedule, Scheduler};
 use crate::solution::Status;
-
-/// A node waiting in the open list: a few words. Its allocation is its
-/// parent's (a node already expanded) plus one robot on one task; it is
-/// rebuilt, with its schedule, when the node is popped.
-struct Node {
-    key: f64,
-    seq: u64,
-    mismatch: f64,
-    origin: Origin,
-}
-
-/// The parent of the root, which has none.
-const ROOT: u32 = u32::MAX;
-
-impl PartialEq for Node {
-    fn eq(&self, other: &Self) -> bool {
-        self.cmp(other) == Ordering::Equal
-    }
-}
-impl Eq for Node {}
-impl Ord for Node {
-    /// Lowest key first, then the earliest generated: deterministic.
-    fn cmp(&self, other: &Self) -> Ordering {
-        other
-            .key
-            .total_cmp(&self.key)
-            .then_with(|| other.seq.cmp(&self.seq))
-    }
-}
-impl PartialOrd for Node {
-    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
-        Some(self.cmp(other))
-    }
-}
-
-/// Bytes a node holds while it waits in the open list.
-const NODE_BYTES: u64 = std::mem::size_of::<Node>() as u64;
-
-/// A node that was expanded: its allocation, and the (improved) schedule
-/// its children were scheduled from (ITAGS). Few: one per expansion.
-struct Expanded {
-    alloc: Allocation,
-    schedule: Option<Schedule>,
-    /// The allocation's Zobrist hash (see [`member_hash`]).
-    hash: u64,
-}
-
-impl Expanded {
-    fn bytes(&self) -> u64 {
-        let schedule = self.schedule.as_ref().map_or(0, |s| {
-            s.order.capacity() * std::mem::size_of::<TaskId>()
-                + (s.start.capacity() + s.end.capacity()) * std::mem::size_of::<f64>()
-        });
-        (std::mem::size_of::<Expanded>() + self.alloc.heap_bytes() + schedule) as u64
-    }
-}
-
-/// The Zobrist key of one (task, robot) membership: an allocation's hash is
-/// the XOR of its members' keys, so a child's is its parent's XOR one key.
-fn member_hash(task: TaskId, robot: RobotId) -> u64 {
-    // splitmix64 of the pair: fixed, so runs are reproducible.
-    let mut z = (u64::from(task.0) << 32 | u64::from(robot.0)) ^ 0x9E37_79B9_7F4A_7C15;
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
-}
-
-/// Where an allocation came from: its parent's (an expanded node's)
-/// allocation plus one member. The root's parent is [`ROOT`].
-#[derive(Clone, Copy)]
-struct Origin {
-    /// Index into `Search::expanded`, or [`ROOT`].
-    parent: u32,
-    task: u32,
-    robot: u32,
-}
-
-impl Origin {
-    const ROOT: Origin = Origin {
-        parent: ROOT,
-        task: 0,
-        robot: 0,
-    };
-
-    fn member(self) -> (TaskId, RobotId) {
-        (TaskId(self.task), RobotId(self.robot))
-    }
-
-    /// The allocation this origin stands for.
-    fn allocation(self, expanded: &[Expanded], problem: &Problem) -> Allocation {
-        let (task, robot) = self.member();
-        match expanded.get(self.parent as usize) {
-            Some(p) => p.alloc.with(task, robot),
-            None => Allocation::for_problem(problem),
-        }
-    }
-}
-
-/// A hasher that passes a `u64` key through: the keys are Zobrist hashes,
-/// already uniform.
-#[derive(Default)]
-struct PassThrough(u64);
-
-impl Hasher for PassThrough {
-    fn finish(&self) -> u64 {
-        self.0
-    }
-    fn write(&mut self, bytes: &[u8]) {
-        for &b in bytes {
-            self.0 = self.0.rotate_left(8) ^ u64::from(b);
-        }
-    }
-    fn write_u64(&mut self, n: u64) {
-        self.0 = n;
-    }
-}
-
-/// The allocations generated so far, for exact duplicate detection: by
-/// Zobrist hash, each with its origin, from which the allocation is rebuilt
-/// to compare whenever two hashes are equal. Two different allocations with
-/// one hash are both kept (the second in `clashes`).
-#[derive(Default)]
-struct Seen {
-    first: HashMap<u64, Origin, BuildHasherDefault<PassThrough>>,
-    clashes: Vec<(u64, Origin)>,
-}
-
-/// Bytes an entry of the seen set holds: key, origin and the table's control
-/// byte, over the table's 7/8 load factor.
-const SEEN_BYTES: u64 = ((std::mem::size_of::<(u64, Origin)>() + 1) as u64 * 8).div_ceil(7);
-
-impl Seen {
-    fn len(&self) -> usize {
-        self.first.len() + self.clashes.len()
-    }
-
-    /// Adds the allocation of hash `hash` from `origin`; false if an equal
-    /// one was there. `same(o)` says whether the allocation of a stored
-    /// origin `o` equals it (asked only when the hashes are equal).
-    fn insert(&mut self, hash: u64, origin: Origin, same: impl Fn(Origin) -> bool) -> bool {
-        let Some(&stored) = self.first.get(&hash) else {
-            self.first.insert(hash, origin);
-            return true;
-        };
-        if same(stored) || self.clashes.iter().any(|&(h, o)| h == hash && same(o)) {
-            return false;
-        }
-        self.clashes.push((hash, origin));
-        true
-    }
-}
-
-/// The children worth generating: a robot on a task that still lacks a
-/// trait the robot has.
-fn children(problem: &Problem, alloc: &Allocation) -> Vec<(TaskId, RobotId)> {
-    let q = problem.robot_traits();
-    let traits = problem.traits().len();
-    let mut out = Vec::new();
-    for t in (0..problem.tasks().len()).map(TaskId::from) {
-        let lacking: Vec<usize> = (0..traits)
-            .filter(|&u| trait_unmet(problem, t, alloc.coalition(t), u) > 0.0)
-            .collect();
-        if lacking.is_empty() {
-            continue;
-        }
-        for r in (0..problem.robots().len()).map(RobotId::from) {
-            if !alloc.has(t, r) && lacking.iter().any(|&u| q.get(r.index(), u) > 0.0) {
-                out.push((t, r));
-            }
-        }
-    }
-    out
-}
 
 /// Whether the robots that can reach each task could meet it at all; the
 /// first task that no allocation can satisfy, in words.
@@ -227,14 +54,6 @@ fn reachability(problem: &Problem, motion: &Motion) -> Option<String> {
         }
     }
     None
-}
-
-/// Runs `f`, adding the seconds it takes to `total`.
-fn timed<T>(total: &mut f64, f: impl FnOnce() -> T) -> T {
-    let t = Instant::now();
-    let out = f();
-    *total += t.elapsed().as_secs_f64();
-    out
 }
 
 pub(super) fn run(
@@ -323,10 +142,14 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
             if let Some(why) = self.limit_before_expanding() {
                 return (Status::Limit, Some(why), None);
             }
+            self.stats.evaluated += u64::from(node.estimated);
             let Some((alloc, schedule, hash)) = self.rebuild(&node) else {
                 self.stats.pruned_motion += 1;
                 continue;
             };
+            if node.estimated && self.requeue(&node, schedule.as_ref()) {
+                continue;
+            }
             if node.mismatch <= 0.0 {
                 match self.complete(alloc, schedule) {
                     Some(found) => return (Status::Solved, None, Some(found)),
@@ -359,6 +182,7 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
             seq: self.seq,
             mismatch,
             origin: Origin::ROOT,
+            estimated: false,
         });
         self.stats.best_apr = apr_of(mismatch, self.total_required);
         Ok(())
@@ -385,6 +209,38 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
                 .and_then(|p| p.child(from, robot, task, 0))
         });
         Some((alloc, Some(schedule.ok()?), hash))
+    }
+
+    /// A node popped on its estimate, now scheduled: back into the open list
+    /// on its real key if that no longer comes first (the estimate is an
+    /// upper bound, so this only happens by rounding). True if requeued.
+    fn requeue(&mut self, node: &Node, schedule: Option<&Schedule>) -> bool {
+        let Some(makespan) = schedule.map(|s| s.makespan) else {
+            return false;
+        };
+        let key = self.key(node.mismatch, makespan);
+        let first = Node {
+            key,
+            estimated: false,
+            ..*node
+        };
+        if self
+            .open
+            .peek()
+            .is_none_or(|top| first.cmp(top) != Ordering::Less)
+        {
+            return false;
+        }
+        self.memory += NODE_BYTES;
+        self.open.push(first);
+        true
+    }
+
+    /// TETAQ of an allocation of this trait mismatch and makespan.
+    fn key(&self, mismatch: f64, makespan: f64) -> f64 {
+        let a = apr_of(mismatch, self.total_required);
+        let (best, worst) = (self.stats.makespan_best, self.stats.makespan_worst);
+        tetaq(self.options.alpha, a, nsq(makespan, best, worst))
     }
 
     fn report_progress(&mut self) {
@@ -535,29 +391,36 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
         self.stats.generated += candidates.len() as u64;
         self.last_generated = candidates.len();
         let alloc = &self.expanded[index as usize].alloc;
-        let (improved, makespans) = schedule_children(
-            &self.scheduler,
-            self.options.expand_iterations,
-            &mut self.scheduling,
-            alloc,
-            schedule.as_ref(),
-            &candidates,
-        );
         let rows: Vec<f64> = (0..problem.tasks().len())
             .map(|t| task_mismatch(problem, alloc, TaskId::from(t)))
             .collect();
-        let child_rows: Vec<f64> = candidates
+        // Summed afresh over the rows (not updated) so that a met allocation
+        // is exactly 0; only row t differs from the parent's.
+        let mismatches: Vec<f64> = candidates
             .iter()
-            .map(|&(t, r)| task_mismatch_with(problem, alloc, t, r))
+            .map(|&(t, r)| {
+                let row = task_mismatch_with(problem, alloc, t, r);
+                let rows = rows.iter().enumerate();
+                rows.map(|(i, &v)| if i == t.index() { row } else { v })
+                    .sum()
+            })
             .collect();
-        for ((&(t, r), makespan), row) in candidates.iter().zip(makespans).zip(child_rows) {
-            // Summed afresh over the rows (not updated) so that a met
-            // allocation is exactly 0; only row t differs from the parent's.
-            let mismatch: f64 = rows
-                .iter()
-                .enumerate()
-                .map(|(i, &v)| if i == t.index() { row } else { v })
-                .sum();
+        let key = |i: usize, makespan: f64| self.key(mismatches[i], makespan);
+        let mut scheduling = 0.0;
+        let (improved, makespans) = schedule_children(
+            &Expansion {
+                scheduler: &self.scheduler,
+                iterations: self.options.expand_iterations,
+                evaluate: self.options.evaluate,
+                alloc,
+                schedule: schedule.as_ref(),
+                candidates: &candidates,
+            },
+            &mut scheduling,
+            key,
+        );
+        self.scheduling += scheduling;
+        for ((&(t, r), makespan), mismatch) in candidates.iter().zip(makespans).zip(mismatches) {
             self.push_child(index, t, r, mismatch, makespan);
         }
         let entry = &mut self.expanded[index as usize];
@@ -575,22 +438,25 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
         t: TaskId,
         r: RobotId,
         mismatch: f64,
-        makespan: Option<f64>,
+        makespan: Makespan,
     ) {
         let a = apr_of(mismatch, self.total_required);
-        let key = match (self.options.sequential, makespan) {
-            (false, Some(m)) => {
+        let (key, estimated) = match (self.options.sequential, makespan) {
+            (false, Makespan::Scheduled(Some(m))) => {
                 self.stats.evaluated += 1;
-                let (best, worst) = (self.stats.makespan_best, self.stats.makespan_worst);
-                tetaq(self.options.alpha, a, nsq(m, best, worst))
+                (self.key(mismatch, m), false)
             }
-            (false, None) => {
+            (false, Makespan::Scheduled(None)) => {
                 self.stats.evaluated += 1;
                 self.stats.pruned_motion += 1;
                 return;
             }
+            (false, Makespan::Estimated(m)) => {
+                self.stats.estimated += 1;
+                (self.key(mismatch, m), true)
+            }
             // ITAGS_S: APR alone, no schedule until the traits are met.
-            (true, _) => a,
+            (true, _) => (a, false),
         };
         self.stats.best_apr = self.stats.best_apr.min(a);
         self.seq += 1;
@@ -604,6 +470,7 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
                 task: t.0,
                 robot: r.0,
             },
+            estimated,
         });
     }
 
@@ -639,6 +506,7 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
             alpha: o.alpha,
             planner: o.planner,
             seed: o.seed,
+            evaluate: o.evaluate,
             stats: &*stats,
         });
         SearchOutcome {
@@ -651,37 +519,6 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
     }
 }
 
-/// The parent's improved schedule and the makespan of each child's
-/// (ITAGS), in parallel; the results come back in candidate order whatever
-/// the number of threads, and the seconds go to `scheduling`. No schedule
-/// and all None for ITAGS_S, or when the parent cannot be prepared.
-fn schedule_children(
-    scheduler: &Scheduler,
-    iterations: usize,
-    scheduling: &mut f64,
-    alloc: &Allocation,
-    schedule: Option<&Schedule>,
-    candidates: &[(TaskId, RobotId)],
-) -> (Option<Schedule>, Vec<Option<f64>>) {
-    let none = || vec![None; candidates.len()];
-    let Some(parent) = schedule else {
-        return (None, none());
-    };
-    timed(scheduling, || {
-        let Ok(prepared) = scheduler.prepare(alloc) else {
-            return (Some(parent.clone()), none());
-        };
-        let parent = prepared
-            .improve(parent, iterations)
-            .unwrap_or_else(|_| parent.clone());
-        let makespans = candidates
-            .par_iter()
-            .map(|&(t, r)| prepared.child(&parent, r, t, 0).ok().map(|s| s.makespan))
-            .collect();
-        (Some(parent), makespans)
-    })
-}
-
 /// A solution file's `stats`: the options, then the measurements.
 #[derive(Serialize)]
 struct StatsDoc<'s> {
@@ -689,6 +526,7 @@ struct StatsDoc<'s> {
     alpha: f64,
     planner: PlannerKind,
     seed: u64,
+    evaluate: Evaluate,
     #[serde(flatten)]
     stats: &'s SearchStats,
 }

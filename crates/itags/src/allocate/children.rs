@@ -1,0 +1,133 @@
+//! An expansion's children: which to generate, and scheduling them (all,
+//! or the best by an estimate, see [`Evaluate`]).
+
+use std::time::Instant;
+
+use rayon::prelude::*;
+
+use super::Evaluate;
+use crate::problem::traits::trait_unmet;
+use crate::problem::{Allocation, Problem, RobotId, TaskId};
+use crate::schedule::{Schedule, Scheduler};
+
+/// The children worth generating: a robot on a task that still lacks a
+/// trait the robot has.
+pub(super) fn children(problem: &Problem, alloc: &Allocation) -> Vec<(TaskId, RobotId)> {
+    let q = problem.robot_traits();
+    let traits = problem.traits().len();
+    let mut out = Vec::new();
+    for t in (0..problem.tasks().len()).map(TaskId::from) {
+        let lacking: Vec<usize> = (0..traits)
+            .filter(|&u| trait_unmet(problem, t, alloc.coalition(t), u) > 0.0)
+            .collect();
+        if lacking.is_empty() {
+            continue;
+        }
+        for r in (0..problem.robots().len()).map(RobotId::from) {
+            if !alloc.has(t, r) && lacking.iter().any(|&u| q.get(r.index(), u) > 0.0) {
+                out.push((t, r));
+            }
+        }
+    }
+    out
+}
+
+/// Runs `f`, adding the seconds it takes to `total`.
+pub(super) fn timed<T>(total: &mut f64, f: impl FnOnce() -> T) -> T {
+    let t = Instant::now();
+    let out = f();
+    *total += t.elapsed().as_secs_f64();
+    out
+}
+
+/// A child's makespan as the search knows it when generating it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) enum Makespan {
+    /// Scheduled: its makespan, or None when it has no schedule.
+    Scheduled(Option<f64>),
+    /// An upper bound from the parent's schedule; scheduled when popped.
+    Estimated(f64),
+}
+
+/// What scheduling one expansion's children needs.
+pub(super) struct Expansion<'e, 'a> {
+    pub(super) scheduler: &'e Scheduler<'a>,
+    pub(super) iterations: usize,
+    pub(super) evaluate: Evaluate,
+    pub(super) alloc: &'e Allocation,
+    pub(super) schedule: Option<&'e Schedule>,
+    pub(super) candidates: &'e [(TaskId, RobotId)],
+}
+
+/// The parent's improved schedule and each child's makespan (ITAGS), in
+/// parallel; the results come back in candidate order whatever the number
+/// of threads, and the seconds go to `scheduling`. With [`Evaluate::Best`]
+/// only the best children by `key(i, estimate)` (ties: the first) and those
+/// the estimate cannot bound are scheduled. No schedule and all unscheduled
+/// for ITAGS_S, or when the parent cannot be prepared.
+pub(super) fn schedule_children(
+    e: &Expansion,
+    scheduling: &mut f64,
+    key: impl Fn(usize, f64) -> f64,
+) -> (Option<Schedule>, Vec<Makespan>) {
+    let none = || vec![Makespan::Scheduled(None); e.candidates.len()];
+    let Some(parent) = e.schedule else {
+        return (None, none());
+    };
+    timed(scheduling, || {
+        let Ok(prepared) = e.scheduler.prepare(e.alloc) else {
+            return (Some(parent.clone()), none());
+        };
+        let parent = prepared
+            .improve(parent, e.iterations)
+            .unwrap_or_else(|_| parent.clone());
+        let schedule = |&(t, r): &(TaskId, RobotId)| {
+            Makespan::Scheduled(prepared.child(&parent, r, t, 0).ok().map(|s| s.makespan))
+        };
+        let k = match e.evaluate {
+            Evaluate::Best(k) if k < e.candidates.len() => k,
+            _ => {
+                return (
+                    Some(parent.clone()),
+                    e.candidates.par_iter().map(schedule).collect(),
+                )
+            }
+        };
+        let Ok(estimator) = prepared.estimator(&parent) else {
+            return (
+                Some(parent.clone()),
+                e.candidates.par_iter().map(schedule).collect(),
+            );
+        };
+        let mut out: Vec<Makespan> = e
+            .candidates
+            .par_iter()
+            .map(|&(t, r)| match estimator.makespan(r, t) {
+                Ok(m) => Makespan::Estimated(m),
+                Err(_) => Makespan::Scheduled(None),
+            })
+            .collect();
+        let mut ranked: Vec<(f64, usize)> = out
+            .iter()
+            .enumerate()
+            .filter_map(|(i, m)| match m {
+                Makespan::Estimated(m) => Some((key(i, *m), i)),
+                Makespan::Scheduled(_) => None,
+            })
+            .collect();
+        ranked.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        let mut now: Vec<usize> = ranked.iter().take(k).map(|&(_, i)| i).collect();
+        // Those the estimate could not bound may still have a schedule.
+        now.extend((0..out.len()).filter(|&i| out[i] == Makespan::Scheduled(None)));
+        now.sort_unstable();
+        let scheduled: Vec<Makespan> = now
+            .par_iter()
+            .map(|&i| schedule(&e.candidates[i]))
+            .collect();
+        for (i, m) in now.into_iter().zip(scheduled) {
+            out[i] = m;
+        }
+        drop(estimator);
+        (Some(parent), out)
+    })
+}
