@@ -54,10 +54,18 @@ pub fn solve(args: &SolveArgs) -> ExitCode {
     let s = &outcome.stats;
     match outcome.status {
         Status::Solved => {
-            eprintln!(
-                "solved: makespan {:.3} s",
-                outcome.solution.makespan.unwrap_or(0.0)
-            );
+            let makespan = outcome.solution.makespan.unwrap_or(0.0);
+            let bound = s.lower_bound;
+            // The optimum is in [bound, makespan]: the gap is at most this.
+            let gap = if bound > 0.0 {
+                format!(
+                    ", at most {:.1} % above the optimum",
+                    100.0 * (makespan / bound - 1.0)
+                )
+            } else {
+                String::new()
+            };
+            eprintln!("solved: makespan {makespan:.3} s (lower bound {bound:.3} s{gap})");
             if let Some(allocation) = &outcome.solution.allocation {
                 for (task, robots) in allocation {
                     eprintln!(

@@ -142,6 +142,10 @@ pub struct Record {
     /// The solution's makespan, seconds (when solved).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub makespan: Option<f64>,
+    /// A sound lower bound on the problem's optimal makespan (absent in
+    /// records written before it existed).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lower_bound: Option<f64>,
     /// Why there is no solution, in words.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub reason: Option<String>,
@@ -205,6 +209,7 @@ pub fn run(name: &str, problem: &Problem, config: &Config, limits: RunLimits, se
         alpha: config.alpha,
         status: outcome.status,
         makespan: outcome.solution.makespan,
+        lower_bound: Some(s.lower_bound),
         reason: outcome.reason.clone(),
         robots: problem.robots().len(),
         tasks: problem.tasks().len(),
@@ -304,7 +309,7 @@ fn solved_percent(records: &[Record], config: &str) -> f64 {
 /// use itags::solve::{Algorithm, Status};
 /// let rec = |config: &str, problem: &str, makespan: f64| Record {
 ///     problem: problem.into(), config: config.into(), algorithm: Algorithm::Itags, alpha: 0.5,
-///     status: Status::Solved, makespan: Some(makespan), reason: None, robots: 2, tasks: 3,
+///     status: Status::Solved, makespan: Some(makespan), lower_bound: None, reason: None, robots: 2, tasks: 3,
 ///     seconds: 1.0, allocation_seconds: 0.5, scheduling_seconds: 0.5, motion_seconds: 0.1,
 ///     nodes_expanded: 10, nodes_generated: 20, nodes_evaluated: 20, nodes_pruned: 0,
 ///     tasks_allocated: 3, tasks_completed: 3,
@@ -408,7 +413,7 @@ pub struct Figure {
 /// use itags::solve::{Algorithm, Status};
 /// let rec = |config: &str, makespan: f64| Record {
 ///     problem: "p1".into(), config: config.into(), algorithm: Algorithm::Itags, alpha: 0.5,
-///     status: Status::Solved, makespan: Some(makespan), reason: None, robots: 2, tasks: 3,
+///     status: Status::Solved, makespan: Some(makespan), lower_bound: None, reason: None, robots: 2, tasks: 3,
 ///     seconds: 1.0, allocation_seconds: 0.5, scheduling_seconds: 0.5, motion_seconds: 0.1,
 ///     nodes_expanded: 10, nodes_generated: 20, nodes_evaluated: 20, nodes_pruned: 0,
 ///     tasks_allocated: 3, tasks_completed: 3,
@@ -486,6 +491,7 @@ mod tests {
             alpha: 0.5,
             status: status.parse().unwrap(),
             makespan: (status == "solved").then_some(100.0),
+            lower_bound: None,
             reason: None,
             robots: 2,
             tasks: 3,

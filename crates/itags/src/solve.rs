@@ -22,7 +22,7 @@ pub use crate::bytes::{bytes_text, parse_bytes, ByteSizeError};
 use crate::motion::Motion;
 pub use crate::problem::{Algorithm, PlannerKind};
 use crate::problem::{Allocation, Problem};
-use crate::schedule::{Schedule, TabuParams};
+use crate::schedule::{lower_bound, Schedule, TabuParams};
 use crate::solution::SolutionFile;
 pub use crate::solution::Status;
 
@@ -214,15 +214,20 @@ impl<'p> Solver<'p> {
             motion_cache_hits: s.motion_cache_hits,
             tasks_allocated: s.tasks_allocated,
             tasks_completed: s.tasks_completed,
+            lower_bound: lower_bound(self.problem),
             ..SearchStats::default()
         };
+        let mut solution = run.solution;
+        solution
+            .stats
+            .insert("lower_bound".to_string(), stats.lower_bound.into());
         Outcome {
             status: run.status,
             reason: run.reason,
             allocation: Some(run.allocation),
             schedule: run.schedule,
             stats,
-            solution: run.solution,
+            solution,
         }
     }
 }

@@ -655,6 +655,14 @@ fn every_run_replays_and_every_complete_run_verifies_on_random_problems() {
             replay(&problem, &r, &options);
             *complete.entry(baseline.name()).or_default() +=
                 usize::from(r.status == Status::Solved);
+            if let Some(makespan) = r.solution.makespan {
+                // The bound holds for every algorithm's solutions.
+                let bound = itags::schedule::lower_bound(&problem);
+                assert!(
+                    bound <= makespan + 1e-9 * makespan,
+                    "seed {seed}: {bound} > {makespan}"
+                );
+            }
         }
     }
     // CFLA only allocates coalitions that meet the traits, so on these

@@ -428,3 +428,41 @@ fn estimates_against_the_parents_order_on_random_instances() {
     eprintln!("estimate = scheduled makespan on {exact}/{children} children");
     assert!(children >= 1000, "only {children} children compared");
 }
+
+#[test]
+fn lower_bound_by_hand() {
+    // r1 (trait a, speed 1) at the origin, r2 (trait b, speed 2) at (30, 0).
+    // A needs a, at (10, 0), 5 s; B needs a and b, from (20, 0) to
+    // (20, 10), 1 s; A before B.
+    let v = serde_json::json!({
+        "format": "itags-problem/1", "name": "bound", "traits": ["a", "b"], "map": "open",
+        "species": [
+            {"name": "sa", "traits": {"a": 1}, "speed": 1, "space": "ground"},
+            {"name": "sb", "traits": {"b": 1}, "speed": 2, "space": "ground"}],
+        "robots": [
+            {"name": "r1", "species": "sa", "at": [0, 0]},
+            {"name": "r2", "species": "sb", "at": [30, 0]}],
+        "tasks": [
+            {"name": "A", "duration": 5, "from": [10, 0], "to": [10, 0], "requires": {"a": 1}},
+            {"name": "B", "duration": 1, "from": [20, 0], "to": [20, 10], "requires": {"a": 1, "b": 1}}],
+        "precedence": [["A", "B"]],
+    });
+    let (p, _) = Problem::parse(&v.to_string(), None).unwrap();
+    // A: r1 can be there at 10, so A ends at 15 at the earliest. B: r1
+    // reaches (20, 0) from its start at 20 at the earliest (r2 at 5), then
+    // moving to (20, 10) takes r1 10 s (r2 5 s): 20 + 1 + 10 = 31.
+    assert_eq!(itags::schedule::lower_bound(&p), 31.0);
+    // The optimum: r1 goes on from A, so B starts at 25 and ends at 36.
+    let outcome = itags::solve(&p, itags::SolveOptions::default());
+    assert_eq!(outcome.solution.makespan, Some(36.0));
+    assert_eq!(outcome.stats.lower_bound, 31.0);
+    assert_eq!(outcome.solution.stats["lower_bound"], 31.0);
+    // A baseline's answer carries it too.
+    let options = itags::SolveOptions {
+        algorithm: itags::Algorithm::Cfla2,
+        ..itags::SolveOptions::default()
+    };
+    let outcome = itags::solve(&p, options);
+    assert_eq!(outcome.solution.stats["lower_bound"], 31.0);
+    assert!(outcome.solution.makespan.unwrap() >= 36.0);
+}

@@ -20,7 +20,7 @@ fn parse(v: serde_json::Value) -> Problem {
 
 #[test]
 fn every_solution_verifies_on_200_random_problems() {
-    let (mut solved, mut limited) = (0, 0);
+    let (mut solved, mut limited, mut above_best) = (0, 0, 0);
     for seed in 0..200u64 {
         let problem = common::random_problem(seed, 2..7, 1..8);
         for algorithm in [Algorithm::Itags, Algorithm::Sequential] {
@@ -52,6 +52,11 @@ fn every_solution_verifies_on_200_random_problems() {
                             outcome.solution.stats["nodes_expanded"],
                             outcome.stats.expanded
                         );
+                        let (bound, makespan) =
+                            (outcome.stats.lower_bound, outcome.solution.makespan.unwrap());
+                        assert!(bound <= makespan + 1e-9 * makespan, "seed {seed}: {bound} > {makespan}");
+                        assert!(bound >= outcome.stats.makespan_best);
+                        above_best += usize::from(bound > outcome.stats.makespan_best);
                         solved += 1;
                     }
                     Status::Limit => {
@@ -67,8 +72,12 @@ fn every_solution_verifies_on_200_random_problems() {
             }
         }
     }
-    eprintln!("solved {solved}, limit {limited}");
+    eprintln!("solved {solved}, limit {limited}; lower bound above sigma_best in {above_best}");
     assert!(solved >= 900, "only {solved} runs solved");
+    assert!(
+        above_best * 2 >= solved,
+        "travel raised the bound in only {above_best}"
+    );
 }
 
 /// Two fires: fire-1 needs water 15 (trucks carry 10: two trucks), fire-2

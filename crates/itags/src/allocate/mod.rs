@@ -196,8 +196,12 @@ pub struct SearchStats {
     pub motion_queries: u64,
     /// Motion queries the memo answered.
     pub motion_cache_hits: u64,
-    /// sigma_best of NSQ: the makespan bound no schedule can beat.
+    /// sigma_best of NSQ: precedence and durations only.
     pub makespan_best: f64,
+    /// A sound lower bound on the optimal makespan (see
+    /// [`lower_bound`](crate::schedule::lower_bound)): a solution's
+    /// makespan over it bounds its gap to the optimum.
+    pub lower_bound: f64,
     /// sigma_worst of NSQ: the makespan of doing everything one by one.
     pub makespan_worst: f64,
     /// Lowest APR of any node generated.

@@ -18,7 +18,7 @@ use crate::problem::traits::{
 };
 use crate::problem::{Algorithm, Allocation, PlannerKind, Problem, RobotId, TaskId};
 use crate::schedule::solution::{solution_file, unsolved_file};
-use crate::schedule::{Schedule, Scheduler};
+use crate::schedule::{lower_bound, Schedule, Scheduler};
 use crate::solution::Status;
 
 /// Whether the robots that can reach each task could meet it at all; the
@@ -70,6 +70,7 @@ pub(super) fn run(
         motion,
         stats: SearchStats {
             makespan_best: scheduler.best_makespan(),
+            lower_bound: lower_bound(problem),
             makespan_worst: scheduler.worst_makespan(),
             best_apr: 1.0,
             ..SearchStats::default()

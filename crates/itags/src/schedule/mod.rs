@@ -29,6 +29,7 @@
 //! travel tables), `pass.rs` (the forward pass and critical path), `tabu.rs`
 //! (list scheduling, moves, tabu search, the exhaustive reference).
 
+mod bound;
 mod estimate;
 mod instance;
 mod pass;
@@ -39,6 +40,7 @@ mod tabu;
 #[doc(hidden)]
 pub use tabu::optimal_makespan;
 
+pub use bound::lower_bound;
 pub use estimate::Estimator;
 use instance::Instance;
 
