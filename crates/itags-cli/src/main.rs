@@ -160,6 +160,10 @@ enum Command {
         /// Seed of every run.
         #[arg(long, default_value_t = 0)]
         seed: u64,
+        /// Keep improving each first solution for this many seconds
+        /// (within --time-limit).
+        #[arg(long, value_parser = common::positive_seconds)]
+        improve: Option<f64>,
     },
     /// Tables of an experiment's results: solved % and tasks completed, and
     /// per metric the median, mean and median ratio to a baseline
@@ -232,6 +236,11 @@ pub struct SolveArgs {
     /// parent's schedule, the others when they are popped.
     #[arg(long, default_value_t = itags::solve::Evaluate::DEFAULT)]
     evaluate: itags::solve::Evaluate,
+    /// After the first solution, keep improving it for this many seconds
+    /// (within --time-limit) by a local search over allocations (itags,
+    /// sequential).
+    #[arg(long, value_parser = common::positive_seconds)]
+    improve: Option<f64>,
     /// Seed of every random choice.
     #[arg(long)]
     seed: Option<u64>,
@@ -289,6 +298,7 @@ fn main() -> ExitCode {
             memory_limit,
             jobs,
             seed,
+            improve,
         } => experiment::experiment(
             suite,
             &problems,
@@ -298,6 +308,7 @@ fn main() -> ExitCode {
                 time: std::time::Duration::from_secs_f64(time_limit),
                 open: open_limit,
                 memory: Some(memory_limit),
+                improve: improve.map(std::time::Duration::from_secs_f64),
             },
             jobs,
             seed,

@@ -34,20 +34,26 @@ pub fn solve(args: &SolveArgs) -> ExitCode {
     options.memory_limit = Some(args.memory_limit);
     options.resident_limit = Some(args.memory_limit);
     options.evaluate = args.evaluate;
+    if let Some(t) = args.improve {
+        options.improve = Some(std::time::Duration::from_secs_f64(t));
+    }
     options.baseline_step = args.step;
     options.seed = args.seed.unwrap_or(options.seed);
     let algorithm = options.algorithm;
     // Drawn only when stderr is a terminal.
     let spinner = indicatif::ProgressBar::new_spinner();
     let outcome = Solver::new(&problem, options).solve_with(|p| {
-        spinner.set_message(format!(
-            "{:.1} s: {} expanded ({:.0}/s), {} open, best APR {:.3}",
-            p.seconds,
-            p.expanded,
-            p.expanded as f64 / p.seconds.max(1e-9),
-            p.open,
-            p.best_apr
-        ));
+        spinner.set_message(match p.incumbent {
+            Some(m) => format!("{:.1} s: improving, best makespan {m:.3} s", p.seconds),
+            None => format!(
+                "{:.1} s: {} expanded ({:.0}/s), {} open, best APR {:.3}",
+                p.seconds,
+                p.expanded,
+                p.expanded as f64 / p.seconds.max(1e-9),
+                p.open,
+                p.best_apr
+            ),
+        });
         spinner.tick();
     });
     spinner.finish_and_clear();
@@ -66,6 +72,21 @@ pub fn solve(args: &SolveArgs) -> ExitCode {
                 String::new()
             };
             eprintln!("solved: makespan {makespan:.3} s (lower bound {bound:.3} s{gap})");
+            if let Some(i) = &s.improvement {
+                eprintln!(
+                    "  improved {} times from {:.3} s{}",
+                    i.improvements,
+                    i.first_makespan,
+                    if i.improve_converged {
+                        " (a local optimum)"
+                    } else {
+                        ""
+                    }
+                );
+            }
+            if let Some(why) = &s.stopped_by {
+                eprintln!("  stopped: {why}; this is the best found");
+            }
             if let Some(allocation) = &outcome.solution.allocation {
                 for (task, robots) in allocation {
                     eprintln!(

@@ -187,6 +187,9 @@ pub struct RunLimits {
     pub open: u64,
     /// Bytes the search may hold (see [`SolveOptions::memory_limit`]).
     pub memory: Option<u64>,
+    /// Time to keep improving each first solution (see
+    /// [`SolveOptions::improve`]); None: the problem's `solver.improve`.
+    pub improve: Option<Duration>,
 }
 
 /// Solves `problem` (named `name`) with `config` under `limits`.
@@ -199,6 +202,10 @@ pub fn run(name: &str, problem: &Problem, config: &Config, limits: RunLimits, se
         open_limit: Some(limits.open),
         memory_limit: limits.memory,
         ..SolveOptions::from_problem(problem)
+    };
+    let options = SolveOptions {
+        improve: limits.improve.or(options.improve),
+        ..options
     };
     let outcome = Solver::new(problem, options).solve();
     let s = &outcome.stats;

@@ -57,6 +57,10 @@ pub struct SolveOptions {
     /// Which children ITAGS schedules as it generates them (see
     /// [`Evaluate`]).
     pub evaluate: Evaluate,
+    /// After the first solution, keep improving it for this long, within
+    /// the time limit (ITAGS and ITAGS_S; see
+    /// [`SearchOptions::improve`](crate::allocate::SearchOptions::improve)).
+    pub improve: Option<Duration>,
     /// Seconds per time step of the baselines (CFLA, CFLA2, CCF); travel
     /// and work are rounded up to whole steps.
     pub baseline_step: f64,
@@ -78,6 +82,7 @@ impl Default for SolveOptions {
             tabu: s.tabu,
             expand_iterations: s.expand_iterations,
             evaluate: s.evaluate,
+            improve: s.improve,
             baseline_step: 1.0,
         }
     }
@@ -96,6 +101,7 @@ impl SolveOptions {
             time_limit: spec.time_limit,
             node_limit: spec.node_limit,
             open_limit: spec.open_limit.or(d.open_limit),
+            improve: spec.improve.or(d.improve),
             ..d
         }
     }
@@ -114,6 +120,7 @@ impl SolveOptions {
             tabu: self.tabu,
             expand_iterations: self.expand_iterations,
             evaluate: self.evaluate,
+            improve: self.improve,
         }
     }
 }

@@ -489,3 +489,85 @@ fn a_planner_of_the_users_own_plugs_into_motion_and_the_solver() {
     let outcome = Solver::new(&p, straight).solve();
     assert_eq!(outcome.solution.makespan, Some(18.0));
 }
+
+/// `improve`: on many random problems the improved solution verifies, is
+/// never worse than the first, is strictly better whenever it counts an
+/// improvement, and (having reached a local optimum) is the same run to run.
+#[test]
+fn improvement_on_random_problems() {
+    let (mut runs, mut improved, mut gained) = (0, 0, 0.0f64);
+    for seed in 0..80u64 {
+        let problem = common::random_problem(9000 + seed, 3..7, 3..9);
+        let options = SolveOptions {
+            alpha: [0.0, 0.5][seed as usize % 2],
+            improve: Some(Duration::from_secs(600)),
+            seed,
+            ..SolveOptions::default()
+        };
+        let first = Solver::new(
+            &problem,
+            SolveOptions {
+                improve: None,
+                ..options.clone()
+            },
+        )
+        .solve();
+        if first.status != Status::Solved {
+            continue;
+        }
+        assert!(first.stats.improvement.is_none());
+        assert!(!first.solution.stats.contains_key("first_makespan"));
+        let o = Solver::new(&problem, options.clone()).solve();
+        assert_eq!(o.status, Status::Solved, "seed {seed}");
+        let v = verify(&problem, &o.solution);
+        assert!(v.is_empty(), "seed {seed}: {v:#?}");
+        let i = o.stats.improvement.clone().expect("improvement stats");
+        let (before, after) = (
+            first.solution.makespan.unwrap(),
+            o.solution.makespan.unwrap(),
+        );
+        assert_eq!(i.first_makespan, before, "seed {seed}");
+        assert!(i.improve_converged && o.stats.stopped_by.is_none());
+        if i.improvements > 0 {
+            assert!(after < before, "seed {seed}: {after} !< {before}");
+            assert!(i.last_improvement_seconds.is_some());
+            improved += 1;
+            gained = gained.max(1.0 - after / before);
+        } else {
+            assert_eq!(after, before);
+            assert_eq!(o.allocation, first.allocation);
+        }
+        assert!(after >= o.stats.lower_bound * (1.0 - 1e-9));
+        assert_eq!(o.solution.stats["improvements"], i.improvements);
+        // Converged: nothing depended on the clock.
+        let again = Solver::new(&problem, options).solve();
+        assert_eq!(again.allocation, o.allocation, "seed {seed}");
+        assert_eq!(again.solution.makespan, o.solution.makespan);
+        runs += 1;
+    }
+    eprintln!(
+        "{runs} runs, {improved} improved, best gain {:.1} %",
+        100.0 * gained
+    );
+    assert!(runs >= 60, "only {runs} solved");
+    assert!(improved * 10 >= runs * 3, "only {improved} of {runs} improved");
+}
+
+/// A budget that is up at once leaves the first solution as it was.
+#[test]
+fn an_improvement_budget_that_is_up_at_once() {
+    let problem = common::random_problem(3, 4..5, 6..7);
+    let plain = Solver::new(&problem, SolveOptions::default()).solve();
+    let options = SolveOptions {
+        improve: Some(Duration::from_nanos(1)),
+        ..SolveOptions::default()
+    };
+    let o = Solver::new(&problem, options).solve();
+    assert_eq!(o.status, Status::Solved);
+    assert_eq!(o.allocation, plain.allocation);
+    assert_eq!(o.solution.makespan, plain.solution.makespan);
+    let i = o.stats.improvement.expect("improvement stats");
+    assert_eq!((i.improvements, i.improve_converged), (0, false));
+    // The budget is not a limit: no stopped_by.
+    assert!(o.stats.stopped_by.is_none());
+}

@@ -16,6 +16,7 @@
 
 mod children;
 pub mod heuristics;
+mod improve;
 mod nodes;
 mod search;
 
@@ -66,6 +67,10 @@ pub struct SearchOptions {
     pub expand_iterations: usize,
     /// Which children are scheduled as they are generated (ITAGS).
     pub evaluate: Evaluate,
+    /// After the first solution, keep improving it for this long (within
+    /// the time limit) by a local search over allocations; None: stop at
+    /// the first, as the paper's algorithm does.
+    pub improve: Option<Duration>,
 }
 
 impl Default for SearchOptions {
@@ -83,6 +88,7 @@ impl Default for SearchOptions {
             tabu: TabuParams::default(),
             expand_iterations: 10,
             evaluate: Evaluate::DEFAULT,
+            improve: None,
         }
     }
 }
@@ -206,6 +212,13 @@ pub struct SearchStats {
     pub makespan_worst: f64,
     /// Lowest APR of any node generated.
     pub best_apr: f64,
+    /// What `--improve` did, when asked.
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    pub improvement: Option<ImproveStats>,
+    /// The limit that ended a run which has a solution (the best found by
+    /// then, returned as solved).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stopped_by: Option<String>,
     /// Tasks given a coalition: every task when solved, none otherwise (a
     /// partial allocation is no schedule). Baselines may stop part way.
     #[serde(skip)]
@@ -213,6 +226,22 @@ pub struct SearchStats {
     /// Tasks completed, counted as `tasks_allocated` is.
     #[serde(skip)]
     pub tasks_completed: u64,
+}
+
+/// What the improvement phase (`--improve`) did.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct ImproveStats {
+    /// The makespan of the first solution, before improving.
+    pub first_makespan: f64,
+    /// Better solutions found after the first.
+    pub improvements: u64,
+    /// Seconds since the run began when the last better one was found
+    /// (None: none was).
+    pub last_improvement_seconds: Option<f64>,
+    /// The local search reached a local optimum before its time was up.
+    pub improve_converged: bool,
+    /// Neighbouring allocations scheduled.
+    pub improve_evaluated: u64,
 }
 
 /// `nodes_pruned` is an object by cause, so that causes can be added.
@@ -252,6 +281,8 @@ pub struct Progress {
     pub open: u64,
     /// Lowest APR of any node generated so far.
     pub best_apr: f64,
+    /// The best makespan found so far (while improving).
+    pub incumbent: Option<f64>,
 }
 
 /// Runs ITAGS (or ITAGS_S) on `problem`, calling `progress` about four

@@ -3,14 +3,15 @@
 
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 use serde::Serialize;
 
 use super::children::{children, schedule_children, timed, Expansion, Makespan};
 use super::heuristics::{apr_of, nsq, tetaq};
+use super::improve::improve;
 use super::nodes::{member_hash, Expanded, Node, Origin, Seen, NODE_BYTES, SEEN_BYTES};
-use super::{Evaluate, Progress, SearchOptions, SearchOutcome, SearchStats};
+use super::{Evaluate, ImproveStats, Progress, SearchOptions, SearchOutcome, SearchStats};
 use crate::bytes::{bytes_text, resident_bytes};
 use crate::motion::Motion;
 use crate::problem::traits::{
@@ -153,7 +154,7 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
             }
             if node.mismatch <= 0.0 {
                 match self.complete(alloc, schedule) {
-                    Some(found) => return (Status::Solved, None, Some(found)),
+                    Some(found) => return (Status::Solved, None, Some(self.improve(found))),
                     None => continue,
                 }
             }
@@ -255,7 +256,62 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
             generated: self.stats.generated,
             open: self.open.len() as u64,
             best_apr: self.stats.best_apr,
+            incumbent: None,
         });
+    }
+
+    /// The first solution, improved for `options.improve` within the time
+    /// limit (unchanged without it). Stopped by the time limit, it is the
+    /// best found by then, and `stopped_by` says so.
+    fn improve(&mut self, first: (Allocation, Schedule)) -> (Allocation, Schedule) {
+        let Some(budget) = self.options.improve else {
+            return first;
+        };
+        let now = Instant::now();
+        let mut deadline = now
+            .checked_add(budget)
+            .unwrap_or(now + Duration::from_secs(1 << 40));
+        let limit = self
+            .options
+            .time_limit
+            .and_then(|t| self.clock.checked_add(t));
+        let by_limit = limit.is_some_and(|l| l <= deadline);
+        if let Some(l) = limit.filter(|_| by_limit) {
+            deadline = l;
+        }
+        let first_makespan = first.1.makespan;
+        let (clock, iterations) = (self.clock, self.options.tabu.iterations);
+        let (progress, mut last_report) = (&mut self.progress, self.last_report);
+        let stats = &self.stats;
+        let scheduler = &self.scheduler;
+        let open = self.open.len() as u64;
+        let found = timed(&mut self.scheduling, || {
+            improve(scheduler, iterations, first, clock, deadline, |m| {
+                if last_report.elapsed().as_secs_f64() >= 0.25 {
+                    last_report = Instant::now();
+                    progress(&Progress {
+                        seconds: clock.elapsed().as_secs_f64(),
+                        expanded: stats.expanded,
+                        generated: stats.generated,
+                        open,
+                        best_apr: 0.0,
+                        incumbent: Some(m),
+                    });
+                }
+            })
+        });
+        if by_limit && !found.converged {
+            let t = self.options.time_limit.unwrap_or_default().as_secs_f64();
+            self.stats.stopped_by = Some(format!("time limit of {t:.3} s reached"));
+        }
+        self.stats.improvement = Some(ImproveStats {
+            first_makespan,
+            improvements: found.improvements,
+            last_improvement_seconds: found.last,
+            improve_converged: found.converged,
+            improve_evaluated: found.evaluated,
+        });
+        (found.alloc, found.schedule)
     }
 
     /// The time and node limits, checked as each node is popped.

@@ -51,6 +51,12 @@ impl Allocation {
         self.bits.insert(self.bit(task, robot))
     }
 
+    /// Takes a robot off a task (nothing if it was not there).
+    #[inline]
+    pub fn unassign(&mut self, task: TaskId, robot: RobotId) {
+        self.bits.remove(self.bit(task, robot));
+    }
+
     /// Whether `robot` is in `task`'s coalition.
     #[inline]
     pub fn has(&self, task: TaskId, robot: RobotId) -> bool {

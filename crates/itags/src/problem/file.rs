@@ -226,6 +226,10 @@ pub struct SolverSpec {
     /// (>= 1); default none (the memory limit bounds them).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub open_limit: Option<u64>,
+    /// `solver.improve`: after the first solution, keep improving it for
+    /// this many seconds (> 0), within the time limit; default none.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub improve: Option<f64>,
     /// `solver.seed`: seeds every random choice (the sampling planner), so
     /// that a run can be repeated; default 0.
     #[serde(default, skip_serializing_if = "Option::is_none")]

@@ -133,6 +133,8 @@ pub struct SolverDefaults {
     pub node_limit: Option<u64>,
     /// Limit on search nodes held in the open list.
     pub open_limit: Option<u64>,
+    /// Time to keep improving the first solution.
+    pub improve: Option<std::time::Duration>,
     /// Seed of every random choice.
     pub seed: Option<u64>,
 }
@@ -151,6 +153,9 @@ impl SolverDefaults {
             }),
             node_limit: spec.node_limit,
             open_limit: spec.open_limit,
+            improve: spec.improve.map(|t| {
+                std::time::Duration::try_from_secs_f64(t).unwrap_or(std::time::Duration::MAX)
+            }),
             seed: spec.seed,
         }
     }

@@ -48,6 +48,9 @@ pub(super) fn solver(c: &mut Checker, s: &SolverSpec) {
     if let Some(t) = s.time_limit {
         c.number(t, path.key("time_limit"), "solver", "time_limit", true);
     }
+    if let Some(t) = s.improve {
+        c.number(t, path.key("improve"), "solver", "improve", true);
+    }
     for (key, v) in [("node_limit", s.node_limit), ("open_limit", s.open_limit)] {
         if v == Some(0) {
             c.error(Diagnostic::error(
