@@ -550,7 +550,10 @@ fn improvement_on_random_problems() {
         100.0 * gained
     );
     assert!(runs >= 60, "only {runs} solved");
-    assert!(improved * 10 >= runs * 3, "only {improved} of {runs} improved");
+    assert!(
+        improved * 10 >= runs * 3,
+        "only {improved} of {runs} improved"
+    );
 }
 
 /// A budget that is up at once leaves the first solution as it was.
