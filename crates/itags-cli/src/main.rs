@@ -211,8 +211,8 @@ pub struct SolveArgs {
     /// Weight of NSQ in TETAQ = (1 - alpha) APR + alpha NSQ, in [0, 1].
     #[arg(long)]
     alpha: Option<f64>,
-    /// itags (interleaved), sequential (ITAGS_S), or a baseline: cfla,
-    /// cfla2, ccf.
+    /// itags (interleaved), sequential (ITAGS_S), exact (a proven optimum
+    /// for small problems), or a baseline: cfla, cfla2, ccf.
     #[arg(long)]
     algorithm: Option<Algorithm>,
     /// lazy-prm, visibility or straight.

@@ -63,7 +63,10 @@ pub fn solve(args: &SolveArgs) -> ExitCode {
             let makespan = outcome.solution.makespan.unwrap_or(0.0);
             let bound = s.lower_bound;
             // The optimum is in [bound, makespan]: the gap is at most this.
-            let gap = if bound > 0.0 {
+            let proven = s.exact.as_ref().is_some_and(|e| e.proven_optimal);
+            let gap = if proven {
+                ", proven optimal".to_string()
+            } else if bound > 0.0 {
                 format!(
                     ", at most {:.1} % above the optimum",
                     100.0 * (makespan / bound - 1.0)

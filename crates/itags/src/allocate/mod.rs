@@ -15,6 +15,7 @@
 //! ```
 
 mod children;
+mod exact;
 pub mod heuristics;
 mod improve;
 mod nodes;
@@ -215,6 +216,9 @@ pub struct SearchStats {
     /// What `--improve` did, when asked.
     #[serde(flatten, skip_serializing_if = "Option::is_none")]
     pub improvement: Option<ImproveStats>,
+    /// What `--algorithm exact` did.
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    pub exact: Option<ExactStats>,
     /// The limit that ended a run which has a solution (the best found by
     /// then, returned as solved).
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -242,6 +246,19 @@ pub struct ImproveStats {
     pub improve_converged: bool,
     /// Neighbouring allocations scheduled.
     pub improve_evaluated: u64,
+}
+
+/// What the exact solver (`--algorithm exact`) did.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct ExactStats {
+    /// The answer is optimal: the branch and bound finished.
+    pub proven_optimal: bool,
+    /// The makespan of ITAGS's solution, the first incumbent (None: ITAGS
+    /// found none in its time).
+    pub itags_makespan: Option<f64>,
+    /// Nodes of the branch and bound (a task appended to an order with
+    /// its coalition).
+    pub exact_nodes: u64,
 }
 
 /// `nodes_pruned` is an object by cause, so that causes can be added.
@@ -295,6 +312,29 @@ pub fn search(
     let clock = Instant::now();
     let motion = Motion::new(problem, options.planner, options.seed);
     search::run(problem, &motion, options, clock, progress)
+}
+
+/// The exact solver (`--algorithm exact`) on `problem` with `motion`: a
+/// proven optimum for small problems (at most 20 robots and 64 tasks),
+/// starting from ITAGS's solution; at the time limit, the best found.
+///
+/// ```
+/// use itags::allocate::{exact_with, SearchOptions};
+/// use itags::motion::Motion;
+/// let (problem, _) = itags::Problem::load(std::path::Path::new("../../examples/tiny.json")).unwrap();
+/// let options = SearchOptions::default();
+/// let motion = Motion::new(&problem, options.planner, options.seed);
+/// let outcome = exact_with(&problem, &motion, &options, |_| {});
+/// assert!(outcome.stats.exact.unwrap().proven_optimal);
+/// assert_eq!(outcome.solution.makespan, Some(outcome.stats.lower_bound));
+/// ```
+pub fn exact_with(
+    problem: &Problem,
+    motion: &Motion,
+    options: &SearchOptions,
+    progress: impl FnMut(&Progress),
+) -> SearchOutcome {
+    exact::run(problem, motion, options, Instant::now(), progress)
 }
 
 /// [`search`] with a motion layer of the caller's (a planner of their own,

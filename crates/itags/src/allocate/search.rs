@@ -122,7 +122,7 @@ struct Search<'a, F> {
 }
 
 /// How an iteration of the search ended the run.
-type Ending = (Status, Option<String>, Option<(Allocation, Schedule)>);
+pub(super) type Ending = (Status, Option<String>, Option<(Allocation, Schedule)>);
 
 impl<F: FnMut(&Progress)> Search<'_, F> {
     fn run(mut self) -> SearchOutcome {
@@ -532,12 +532,42 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
     }
 
     /// The outcome: stats completed, the solution file written.
-    fn finish(mut self, (status, reason, found): Ending) -> SearchOutcome {
+    fn finish(mut self, ending: Ending) -> SearchOutcome {
+        self.stats.scheduling_seconds = self.scheduling;
+        let algorithm = if self.options.sequential {
+            Algorithm::Sequential
+        } else {
+            Algorithm::Itags
+        };
+        let run = Run {
+            problem: self.problem,
+            motion: self.motion,
+            options: self.options,
+            algorithm,
+            clock: self.clock,
+        };
+        run.outcome(self.stats, ending)
+    }
+}
+
+/// What an outcome is written for: the run's problem, motion layer,
+/// options and algorithm, and when it began.
+pub(super) struct Run<'a> {
+    pub(super) problem: &'a Problem,
+    pub(super) motion: &'a Motion,
+    pub(super) options: &'a SearchOptions,
+    pub(super) algorithm: Algorithm,
+    pub(super) clock: Instant,
+}
+
+impl Run<'_> {
+    /// The outcome: `stats` completed (times, motion counters; its
+    /// `scheduling_seconds` already set), the solution file written.
+    pub(super) fn outcome(&self, mut stats: SearchStats, ending: Ending) -> SearchOutcome {
+        let (status, reason, found) = ending;
         let (problem, motion) = (self.problem, self.motion);
-        let stats = &mut self.stats;
         stats.seconds = self.clock.elapsed().as_secs_f64();
-        stats.scheduling_seconds = self.scheduling;
-        stats.allocation_seconds = (stats.seconds - self.scheduling).max(0.0);
+        stats.allocation_seconds = (stats.seconds - stats.scheduling_seconds).max(0.0);
         let m = motion.stats();
         stats.motion_seconds = m.planning_seconds;
         stats.motion_queries = m.queries;
@@ -555,22 +585,18 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
         };
         let o = self.options;
         file.set_stats(&StatsDoc {
-            algorithm: if o.sequential {
-                Algorithm::Sequential
-            } else {
-                Algorithm::Itags
-            },
+            algorithm: self.algorithm,
             alpha: o.alpha,
             planner: o.planner,
             seed: o.seed,
             evaluate: o.evaluate,
-            stats: &*stats,
+            stats: &stats,
         });
         SearchOutcome {
             status,
             reason,
             found,
-            stats: self.stats,
+            stats,
             solution: file,
         }
     }

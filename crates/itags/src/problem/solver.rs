@@ -14,7 +14,7 @@ use crate::names::{serde_by_name, unknown, UnknownName};
 /// assert_eq!("cts".parse::<Algorithm>(), Ok(Algorithm::Ccf)); // CCF's later name
 /// assert_eq!(Algorithm::Cfla2.to_string(), "cfla2");
 /// let e = "rrt".parse::<Algorithm>().unwrap_err();
-/// assert_eq!(e.to_string(), "unknown algorithm \"rrt\"; known: itags, sequential, cfla, cfla2, ccf");
+/// assert_eq!(e.to_string(), "unknown algorithm \"rrt\"; known: itags, sequential, exact, cfla, cfla2, ccf");
 /// ```
 #[derive(
     Clone,
@@ -40,6 +40,10 @@ pub enum Algorithm {
     /// the traits are met, then schedule; if that fails, search on.
     #[strum(serialize = "sequential")]
     Sequential,
+    /// A proven optimum for small problems: branch and bound over task
+    /// orders and coalitions, from ITAGS's solution.
+    #[strum(serialize = "exact")]
+    Exact,
     /// The CFLA baseline (Ramchurn et al., AAMAS 2010).
     #[strum(serialize = "cfla")]
     Cfla,
@@ -64,7 +68,10 @@ impl Algorithm {
     /// Whether this is one of the time-stepped baselines (CFLA, CFLA2, CCF)
     /// rather than an allocation search.
     pub fn is_baseline(self) -> bool {
-        !matches!(self, Algorithm::Itags | Algorithm::Sequential)
+        !matches!(
+            self,
+            Algorithm::Itags | Algorithm::Sequential | Algorithm::Exact
+        )
     }
 }
 

@@ -315,12 +315,15 @@ fn search(v: &impl View, sc: &mut Scratch, iterations: usize) -> Result<Schedule
 
 /// Every order (linear extension of precedence) of a small instance, and the
 /// best makespan among them: the optimum the tabu search is tested against.
-/// Exponential: for tests and tiny problems only.
+/// An order with a move a robot cannot make is skipped; the error is
+/// returned only when every order has one. Exponential: for tests and tiny
+/// problems only.
 pub fn optimal_makespan(s: &Scheduler, alloc: &Allocation) -> Result<f64, ScheduleError> {
     let inst = s.instance(alloc)?;
     let net = s.problem.network();
     let n = s.problem.tasks().len();
     let mut best = f64::INFINITY;
+    let mut error = None;
     let mut order = Vec::with_capacity(n);
     let mut used = vec![false; n];
     fn extend(
@@ -329,22 +332,30 @@ pub fn optimal_makespan(s: &Scheduler, alloc: &Allocation) -> Result<f64, Schedu
         order: &mut Vec<usize>,
         used: &mut [bool],
         best: &mut f64,
-    ) -> Result<(), ScheduleError> {
+        error: &mut Option<ScheduleError>,
+    ) {
         if order.len() == used.len() {
-            *best = best.min(forward(inst, order)?.makespan);
-            return Ok(());
+            match forward(inst, order) {
+                Ok(pass) => *best = best.min(pass.makespan),
+                Err(e) => {
+                    error.get_or_insert(e);
+                }
+            }
+            return;
         }
         for t in 0..used.len() {
             if !used[t] && net.predecessors(t).iter().all(|&a| used[a]) {
                 used[t] = true;
                 order.push(t);
-                extend(inst, net, order, used, best)?;
+                extend(inst, net, order, used, best, error);
                 order.pop();
                 used[t] = false;
             }
         }
-        Ok(())
     }
-    extend(&inst, net, &mut order, &mut used, &mut best)?;
-    Ok(if n == 0 { 0.0 } else { best })
+    extend(&inst, net, &mut order, &mut used, &mut best, &mut error);
+    match error {
+        Some(e) if best.is_infinite() => Err(e),
+        _ => Ok(if n == 0 { 0.0 } else { best }),
+    }
 }

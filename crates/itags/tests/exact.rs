@@ -1,0 +1,149 @@
+//! The exact solver against brute force (every allocation x every task
+//! order) on many tiny random problems, and its answers verified.
+
+mod common;
+
+use itags::motion::{Motion, PlannerKind};
+use itags::problem::traits::task_mismatch;
+use itags::problem::{Allocation, Problem, RobotId, TaskId};
+use itags::schedule::{optimal_makespan, Scheduler, TabuParams};
+use itags::solution::verify;
+use itags::solve::{Algorithm, SolveOptions, Solver, Status};
+
+/// The least makespan over every allocation that meets the traits
+/// (coalitions of any size, not only minimal ones) and every task order.
+fn brute_force(p: &Problem, planner: PlannerKind) -> Option<f64> {
+    let motion = Motion::new(p, planner, 0);
+    let s = Scheduler::new(p, &motion, TabuParams::default());
+    let (n, robots) = (p.tasks().len(), p.robots().len());
+    // Per task, every coalition that meets it.
+    let options: Vec<Vec<u32>> = (0..n)
+        .map(|t| {
+            (0..1u32 << robots)
+                .filter(|&m| {
+                    let mut a = Allocation::for_problem(p);
+                    for r in (0..robots).filter(|&r| m >> r & 1 == 1) {
+                        a.assign(TaskId::from(t), RobotId::from(r));
+                    }
+                    task_mismatch(p, &a, TaskId::from(t)) <= 0.0
+                })
+                .collect()
+        })
+        .collect();
+    let mut best: Option<f64> = None;
+    let mut pick = vec![0usize; n];
+    loop {
+        let mut a = Allocation::for_problem(p);
+        for t in 0..n {
+            let m = options[t][pick[t]];
+            for r in (0..robots).filter(|&r| m >> r & 1 == 1) {
+                a.assign(TaskId::from(t), RobotId::from(r));
+            }
+        }
+        if let Ok(m) = optimal_makespan(&s, &a) {
+            best = Some(best.map_or(m, |b: f64| b.min(m)));
+        }
+        // The next combination, like an odometer.
+        let mut t = 0;
+        while t < n {
+            pick[t] += 1;
+            if pick[t] < options[t].len() {
+                break;
+            }
+            pick[t] = 0;
+            t += 1;
+        }
+        if t == n {
+            return best;
+        }
+    }
+}
+
+#[test]
+fn exact_matches_brute_force_on_tiny_random_problems() {
+    let (mut compared, mut itags_worse) = (0, 0);
+    for seed in 0..90u64 {
+        let p = common::random_problem(300 + seed, 2..4, 3..6);
+        // Straight lines on open maps only: with buildings they make
+        // some moves impossible that a detour by another task would allow,
+        // which ITAGS's reachability check does not see.
+        let open = (300 + seed) % 3 == 0;
+        let planner = if open && seed % 2 == 0 {
+            PlannerKind::Straight
+        } else {
+            PlannerKind::Visibility
+        };
+        let Some(optimum) = brute_force(&p, planner) else {
+            continue;
+        };
+        let options = SolveOptions {
+            algorithm: Algorithm::Exact,
+            planner,
+            ..SolveOptions::default()
+        };
+        let o = Solver::new(&p, options).solve();
+        assert_eq!(o.status, Status::Solved, "seed {seed}: {:?}", o.reason);
+        let v = verify(&p, &o.solution);
+        assert!(v.is_empty(), "seed {seed}: {v:#?}");
+        let makespan = o.solution.makespan.unwrap();
+        assert!(
+            (makespan - optimum).abs() <= 1e-9 * optimum.max(1.0),
+            "seed {seed}: exact {makespan}, brute force {optimum}"
+        );
+        let e = o.stats.exact.clone().unwrap();
+        assert!(e.proven_optimal, "seed {seed}");
+        assert_eq!(o.stats.lower_bound, makespan);
+        assert_eq!(o.solution.stats["proven_optimal"], true);
+        assert_eq!(o.solution.stats["algorithm"], "exact");
+        let first = e.itags_makespan.unwrap();
+        assert!(first >= optimum * (1.0 - 1e-9));
+        itags_worse += usize::from(first > optimum * (1.0 + 1e-9));
+        compared += 1;
+    }
+    eprintln!("{compared} compared; ITAGS (improved 1 s) above the optimum on {itags_worse}");
+    assert!(compared >= 80, "only {compared} compared");
+    assert!(
+        itags_worse >= 3,
+        "the branch and bound improved on ITAGS only {itags_worse} times"
+    );
+}
+
+/// A time limit ends the branch and bound with the best found, not
+/// claimed optimal, and the solution still verifies.
+#[test]
+fn exact_at_a_time_limit_returns_the_best_found() {
+    let p = common::random_problem(11, 6..7, 12..13);
+    let options = SolveOptions {
+        algorithm: Algorithm::Exact,
+        time_limit: Some(std::time::Duration::from_millis(300)),
+        ..SolveOptions::default()
+    };
+    let o = Solver::new(&p, options).solve();
+    let e = o.stats.exact.clone().unwrap();
+    if e.proven_optimal {
+        // It finished in time: nothing to check about limits.
+        assert!(o.stats.stopped_by.is_none());
+        return;
+    }
+    assert_eq!(o.status, Status::Solved, "{:?}", o.reason);
+    assert!(o
+        .stats
+        .stopped_by
+        .as_deref()
+        .unwrap()
+        .contains("time limit"));
+    assert!(verify(&p, &o.solution).is_empty());
+    assert!(o.stats.lower_bound <= o.solution.makespan.unwrap());
+}
+
+#[test]
+fn exact_refuses_problems_too_large_for_it() {
+    let p = common::random_problem(5, 21..22, 2..3);
+    let options = SolveOptions {
+        algorithm: Algorithm::Exact,
+        ..SolveOptions::default()
+    };
+    let o = Solver::new(&p, options).solve();
+    assert_eq!(o.status, Status::Limit);
+    assert!(o.reason.unwrap().contains("at most 20 robots"));
+}
