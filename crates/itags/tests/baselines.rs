@@ -610,7 +610,10 @@ fn names_parse_and_print() {
     assert_eq!(Baseline::try_from(Algorithm::Itags), Err(Algorithm::Itags));
     assert_eq!("cts".parse::<Algorithm>(), Ok(Algorithm::Ccf));
     let e = "cfla3".parse::<Algorithm>().unwrap_err().to_string();
-    assert!(e.contains("itags, sequential, exact, cfla, cfla2, ccf"), "{e}");
+    assert!(
+        e.contains("itags, sequential, exact, cfla, cfla2, ccf"),
+        "{e}"
+    );
     assert_eq!(Baseline::try_from(Algorithm::Exact), Err(Algorithm::Exact));
 }
 

@@ -466,3 +466,48 @@ fn lower_bound_by_hand() {
     assert_eq!(outcome.solution.stats["lower_bound"], 31.0);
     assert!(outcome.solution.makespan.unwrap() >= 36.0);
 }
+
+/// An allocation's lower bound is at most the makespan of every order of
+/// it and of every allocation with more robots, and at least the
+/// problem's bound (equal for the empty allocation): on random problems.
+#[test]
+fn allocation_lower_bounds_on_random_instances() {
+    let (mut checked, mut above) = (0, 0);
+    for seed in 0..150u64 {
+        let p = common::random_problem(800 + seed, 2..5, 2..7);
+        let motion = Motion::new(&p, PlannerKind::Visibility, 0);
+        let s = Scheduler::new(&p, &motion, TabuParams::default());
+        let global = itags::schedule::lower_bound(&p);
+        let empty = Allocation::for_problem(&p);
+        assert_eq!(s.prepare(&empty).unwrap().lower_bound(), global);
+        let a = random_allocation(&p, seed);
+        let Ok(prepared) = s.prepare(&a) else {
+            continue;
+        };
+        let bound = prepared.lower_bound();
+        assert!(
+            bound >= global * (1.0 - 1e-12),
+            "seed {seed}: {bound} < {global}"
+        );
+        // More robots: every robot on the first task.
+        let mut more = a.clone();
+        for r in 0..p.robots().len() {
+            more.assign(TaskId(0), itags::problem::RobotId::from(r));
+        }
+        for alloc in [&a, &more] {
+            if let Ok(best) = optimal_makespan(&s, alloc) {
+                assert!(
+                    bound <= best * (1.0 + 1e-9),
+                    "seed {seed}: {bound} > {best}"
+                );
+                checked += 1;
+            }
+        }
+        above += usize::from(bound > global * (1.0 + 1e-9));
+    }
+    eprintln!("{checked} checked; above the problem's bound on {above}");
+    assert!(
+        checked >= 200 && above >= 50,
+        "{checked} checked, {above} above"
+    );
+}

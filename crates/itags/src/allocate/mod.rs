@@ -193,6 +193,10 @@ pub struct SearchStats {
     /// Children whose schedule was infeasible (a move a robot cannot make).
     #[serde(rename = "nodes_pruned", serialize_with = "pruned_by_cause")]
     pub pruned_motion: u64,
+    /// Nodes pruned while improving (`--improve`): their lower bound could
+    /// not beat the incumbent.
+    #[serde(rename = "nodes_pruned_bound", skip_serializing_if = "is_zero")]
+    pub pruned_bound: u64,
     /// Most nodes in the open list at once.
     pub open_peak: u64,
     /// Most bytes the open list and the seen set held at once (estimated,
@@ -242,7 +246,8 @@ pub struct ImproveStats {
     /// Seconds since the run began when the last better one was found
     /// (None: none was).
     pub last_improvement_seconds: Option<f64>,
-    /// The local search reached a local optimum before its time was up.
+    /// The improvement finished before its time was up: the search went
+    /// through every node it had not pruned.
     pub improve_converged: bool,
     /// Neighbouring allocations scheduled.
     pub improve_evaluated: u64,
@@ -259,6 +264,10 @@ pub struct ExactStats {
     /// Nodes of the branch and bound (a task appended to an order with
     /// its coalition).
     pub exact_nodes: u64,
+}
+
+fn is_zero(n: &u64) -> bool {
+    *n == 0
 }
 
 /// `nodes_pruned` is an object by cause, so that causes can be added.

@@ -261,8 +261,11 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
     }
 
     /// The first solution, improved for `options.improve` within the time
-    /// limit (unchanged without it). Stopped by the time limit, it is the
-    /// best found by then, and `stopped_by` says so.
+    /// limit (unchanged without it): by the local search, then by the
+    /// search itself, going on with every node pruned whose lower bound
+    /// cannot beat the incumbent, each better solution it finds improved
+    /// locally in turn. Stopped by a limit, the answer is the best found by
+    /// then, and `stopped_by` names the limit.
     fn improve(&mut self, first: (Allocation, Schedule)) -> (Allocation, Schedule) {
         let Some(budget) = self.options.improve else {
             return first;
@@ -279,39 +282,93 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
         if let Some(l) = limit.filter(|_| by_limit) {
             deadline = l;
         }
-        let first_makespan = first.1.makespan;
+        let mut report = ImproveStats {
+            first_makespan: first.1.makespan,
+            ..ImproveStats::default()
+        };
+        let mut best = self.local(first, deadline, &mut report);
+        let stop = loop {
+            if Instant::now() >= deadline {
+                break by_limit.then(|| self.limit_before_expanding()).flatten();
+            }
+            let Some(node) = self.open.pop() else {
+                report.improve_converged = true;
+                break None;
+            };
+            self.memory -= NODE_BYTES;
+            if let Some(why) = self.limit_before_expanding() {
+                break Some(why);
+            }
+            self.stats.evaluated += u64::from(node.estimated);
+            let Some((alloc, schedule, hash)) = self.rebuild(&node) else {
+                self.stats.pruned_motion += 1;
+                continue;
+            };
+            let scheduler = &self.scheduler;
+            let bound = timed(&mut self.scheduling, || {
+                scheduler.prepare(&alloc).map(|p| p.lower_bound())
+            });
+            if bound.map_or(true, |b| b >= best.1.makespan * (1.0 - 1e-9)) {
+                self.stats.pruned_bound += 1;
+                continue;
+            }
+            if node.mismatch <= 0.0 {
+                let found = self.complete(alloc, schedule);
+                if let Some(found) = found.filter(|f| f.1.makespan < best.1.makespan * (1.0 - 1e-9))
+                {
+                    report.improvements += 1;
+                    report.last_improvement_seconds = Some(self.clock.elapsed().as_secs_f64());
+                    best = self.local(found, deadline, &mut report);
+                }
+                continue;
+            }
+            self.expand(alloc, schedule, hash);
+            if let Some(why) = self.limit_after_expanding() {
+                break Some(why);
+            }
+        };
+        self.stats.stopped_by = stop;
+        self.stats.improvement = Some(report);
+        best
+    }
+
+    /// `found` improved by the local search until a local optimum or
+    /// `deadline`; what it did goes into `report`.
+    fn local(
+        &mut self,
+        found: (Allocation, Schedule),
+        deadline: Instant,
+        report: &mut ImproveStats,
+    ) -> (Allocation, Schedule) {
         let (clock, iterations) = (self.clock, self.options.tabu.iterations);
         let (progress, mut last_report) = (&mut self.progress, self.last_report);
         let stats = &self.stats;
         let scheduler = &self.scheduler;
         let open = self.open.len() as u64;
-        let found = timed(&mut self.scheduling, || {
-            improve(scheduler, iterations, first, clock, deadline, |m| {
-                if last_report.elapsed().as_secs_f64() >= 0.25 {
-                    last_report = Instant::now();
-                    progress(&Progress {
-                        seconds: clock.elapsed().as_secs_f64(),
-                        expanded: stats.expanded,
-                        generated: stats.generated,
-                        open,
-                        best_apr: 0.0,
-                        incumbent: Some(m),
-                    });
-                }
-            })
+        let mut tell = |m: f64| {
+            if last_report.elapsed().as_secs_f64() >= 0.25 {
+                last_report = Instant::now();
+                progress(&Progress {
+                    seconds: clock.elapsed().as_secs_f64(),
+                    expanded: stats.expanded,
+                    generated: stats.generated,
+                    open,
+                    best_apr: 0.0,
+                    incumbent: Some(m),
+                });
+            }
+        };
+        tell(found.1.makespan);
+        let out = timed(&mut self.scheduling, || {
+            improve(scheduler, iterations, found, clock, deadline, tell)
         });
-        if by_limit && !found.converged {
-            let t = self.options.time_limit.unwrap_or_default().as_secs_f64();
-            self.stats.stopped_by = Some(format!("time limit of {t:.3} s reached"));
+        self.last_report = last_report;
+        report.improvements += out.improvements;
+        report.improve_evaluated += out.evaluated;
+        if out.last.is_some() {
+            report.last_improvement_seconds = out.last;
         }
-        self.stats.improvement = Some(ImproveStats {
-            first_makespan,
-            improvements: found.improvements,
-            last_improvement_seconds: found.last,
-            improve_converged: found.converged,
-            improve_evaluated: found.evaluated,
-        });
-        (found.alloc, found.schedule)
+        (out.alloc, out.schedule)
     }
 
     /// The time and node limits, checked as each node is popped.

@@ -1,7 +1,10 @@
 //! A lower bound on the makespan of every solution of a problem, whatever
 //! the allocation, the order and the planner: the gap every answer reports.
 
-use crate::problem::{PointId, Problem};
+use super::instance::View;
+use super::Prepared;
+use crate::problem::traits::trait_unmet;
+use crate::problem::{PointId, Problem, RobotId, TaskId};
 
 /// A sound lower bound on the optimal makespan of `problem`.
 ///
@@ -23,37 +26,90 @@ use crate::problem::{PointId, Problem};
 /// assert!(bound > 0.0 && bound <= outcome.solution.makespan.unwrap());
 /// ```
 pub fn lower_bound(problem: &Problem) -> f64 {
-    let (tasks, robots) = (problem.tasks(), problem.robots());
-    let (y, q) = (problem.desired_traits(), problem.robot_traits());
-    let speed = |r: usize| problem.species()[robots[r].species.index()].speed;
-    let time =
-        |r: usize, a: PointId, b: PointId| problem.point(a).distance(problem.point(b)) / speed(r);
-    let net = problem.network();
-    let mut end = vec![0.0f64; tasks.len()];
-    for &t in net.topological_order() {
-        let task = &tasks[t];
+    let y = problem.desired_traits();
+    critical_path(problem, |t| {
         let (mut release, mut moving) = (0.0f64, 0.0f64);
         for u in (0..problem.traits().len()).filter(|&u| y.get(t, u) > 0.0) {
-            let able = (0..robots.len()).filter(|&r| q.get(r, u) > 0.0);
-            let (arrive, go) = able.fold((f64::INFINITY, f64::INFINITY), |(a, g), r| {
-                (
-                    a.min(time(r, robots[r].at.point, task.from.point)),
-                    g.min(time(r, task.from.point, task.to.point)),
-                )
-            });
-            // No robot has the trait: the problem has no solution, and any
-            // bound holds; keep it finite.
-            if arrive.is_finite() {
-                release = release.max(arrive);
-                moving = moving.max(go);
-            }
+            let (arrive, go) = fastest(problem, t, u, |_| true);
+            release = release.max(arrive);
+            moving = moving.max(go);
         }
+        (release, problem.tasks()[t].duration + moving)
+    })
+}
+
+impl Prepared<'_, '_> {
+    /// A lower bound on the makespan of this allocation, and of every
+    /// allocation that adds robots to it, under any task order: as
+    /// [`lower_bound`], with each task's execution time at least its
+    /// coalition's, every member's direct travel from its start to it, and
+    /// the fastest robot with each trait still unmet. Sound when travel
+    /// times obey the triangle inequality (shortest paths).
+    pub fn lower_bound(&self) -> f64 {
+        let inst = &self.0;
+        let problem = inst.s.problem;
+        critical_path(problem, |t| {
+            let members = inst.members(t);
+            let mut release = members
+                .iter()
+                .filter_map(|&r| inst.leg(r, None, t).ok())
+                .fold(0.0f64, f64::max);
+            let mut exec = inst.exec(t);
+            let coalition = members.iter().map(|&r| RobotId::from(r));
+            for u in 0..problem.traits().len() {
+                if trait_unmet(problem, TaskId::from(t), coalition.clone(), u) > 0.0 {
+                    let (arrive, go) = fastest(problem, t, u, |r| !members.contains(&r));
+                    release = release.max(arrive);
+                    exec = exec.max(problem.tasks()[t].duration + go);
+                }
+            }
+            (release, exec)
+        })
+    }
+}
+
+/// The earliest arrival at task `t` from its start, and the quickest move
+/// from its `from` to its `to`, of any robot with trait `u` that `may`
+/// join, by straight lines; 0 for both when there is none (the problem or
+/// the allocation cannot be completed, and any bound holds).
+fn fastest(problem: &Problem, t: usize, u: usize, may: impl Fn(usize) -> bool) -> (f64, f64) {
+    let (robots, task, q) = (
+        problem.robots(),
+        &problem.tasks()[t],
+        problem.robot_traits(),
+    );
+    let time = |r: usize, a: PointId, b: PointId| {
+        let speed = problem.species()[robots[r].species.index()].speed;
+        problem.point(a).distance(problem.point(b)) / speed
+    };
+    let (arrive, go) = (0..robots.len())
+        .filter(|&r| q.get(r, u) > 0.0 && may(r))
+        .fold((f64::INFINITY, f64::INFINITY), |(a, g), r| {
+            (
+                a.min(time(r, robots[r].at.point, task.from.point)),
+                g.min(time(r, task.from.point, task.to.point)),
+            )
+        });
+    if arrive.is_finite() {
+        (arrive, go)
+    } else {
+        (0.0, 0.0)
+    }
+}
+
+/// The precedence critical path when task `t` starts no earlier than
+/// `times(t).0` and takes `times(t).1`.
+fn critical_path(problem: &Problem, times: impl Fn(usize) -> (f64, f64)) -> f64 {
+    let net = problem.network();
+    let mut end = vec![0.0f64; problem.tasks().len()];
+    for &t in net.topological_order() {
+        let (release, exec) = times(t);
         let ready = net
             .predecessors(t)
             .iter()
             .map(|&a| end[a])
             .fold(release, f64::max);
-        end[t] = ready + task.duration + moving;
+        end[t] = ready + exec;
     }
     end.into_iter().fold(0.0, f64::max)
 }
