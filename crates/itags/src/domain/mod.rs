@@ -2,15 +2,17 @@
 //!
 //! [`icra2021`] is the paper's emergency-response domain, [`emergency`] a
 //! richer one of this project's; both are set on a [`MapKind`]: a generated
-//! map or a RoboCup Rescue map file with its scenario. [`random`] makes
-//! random valid problems for tests and benchmarks, [`maps`] the generated
-//! maps.
+//! map or a RoboCup Rescue map file with its scenario. [`mrta`] is a small
+//! multi-robot benchmark with MILP-proven optima (0/1 skills, an open grid,
+//! optionally a return to a depot). [`random`] makes random valid problems
+//! for tests and benchmarks, [`maps`] the generated maps.
 
 mod build;
 pub mod emergency;
 pub mod icra2021;
 mod map_kind;
 pub mod maps;
+pub mod mrta;
 pub mod random;
 mod sites;
 
@@ -28,7 +30,7 @@ use crate::problem::file::ProblemFile;
 /// ```
 /// use itags::domain::Domain;
 /// assert_eq!("emergency".parse::<Domain>(), Ok(Domain::Emergency));
-/// assert!("warehouse".parse::<Domain>().unwrap_err().to_string().contains("icra2021, emergency"));
+/// assert!("warehouse".parse::<Domain>().unwrap_err().to_string().contains("icra2021, emergency, mrta"));
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Display, EnumIter, EnumString, IntoStaticStr)]
 #[strum(parse_err_ty = UnknownName, parse_err_fn = unknown_domain)]
@@ -39,6 +41,9 @@ pub enum Domain {
     /// This project's richer emergency domain ([`emergency`]).
     #[strum(serialize = "emergency")]
     Emergency,
+    /// The small skill-based benchmark ([`mrta`]).
+    #[strum(serialize = "mrta")]
+    Mrta,
 }
 
 fn unknown_domain(s: &str) -> UnknownName {
@@ -58,10 +63,13 @@ pub enum Generator {
     Icra2021(icra2021::Icra2021),
     /// The emergency domain's generator.
     Emergency(emergency::Emergency),
+    /// The skill benchmark's generator.
+    Mrta(mrta::Mrta),
 }
 
 impl Generator {
     /// The generator of `domain` with its default sizes, save those given.
+    /// `map` is ignored for [`Domain::Mrta`], whose map is always open.
     pub fn new(
         domain: Domain,
         robots: Option<RangeInclusive<usize>>,
@@ -86,6 +94,14 @@ impl Generator {
                     map,
                 })
             }
+            Domain::Mrta => {
+                let d = mrta::Mrta::default();
+                Generator::Mrta(mrta::Mrta {
+                    robots: robots.unwrap_or(d.robots),
+                    tasks: tasks.unwrap_or(d.tasks),
+                    ..d
+                })
+            }
         }
     }
 
@@ -94,6 +110,7 @@ impl Generator {
         match self {
             Generator::Icra2021(g) => g.generate(seed),
             Generator::Emergency(g) => g.generate(seed),
+            Generator::Mrta(g) => g.generate(seed),
         }
     }
 }
