@@ -193,8 +193,8 @@ impl Mrta {
             ""
         };
         format!(
-            "Multi-robot task allocation benchmark (issue 13 form): 0/1 skills over {skills} skills, \
-             tasks needing skill subsets, an open 100 x 100 grid, speed 1{end}"
+            "Multi-robot task allocation benchmark (issue 13 form): robots with 0/1 vectors of \
+             {skills} skills, tasks needing nonempty sets of them, an open 100 x 100 grid, speed 1{end}"
         )
     }
 
