@@ -2,55 +2,18 @@
 
 use std::process::ExitCode;
 
-use itags::domain::Domain;
+use itags::domain::{rebase_map_file, Domain, Generator, MapKind};
 use itags::problem::{to_pretty_json, Problem};
 
 use crate::common::*;
+use crate::GenerateArgs;
 
-#[allow(clippy::too_many_arguments)]
-pub fn generate(
-    domain: Domain,
-    count: u64,
-    seed: u64,
-    robots: Option<&str>,
-    tasks: Option<&str>,
-    map: &str,
-    scale: Option<f64>,
-    roof_survivors: Option<f64>,
-    out: Option<&std::path::Path>,
-) -> ExitCode {
-    use itags::domain::{rebase_map_file, Generator, MapKind};
-    let robots = match robots.map(|r| range(r, "robots")).transpose() {
-        Ok(r) => r,
+pub fn generate(args: &GenerateArgs) -> ExitCode {
+    let (generator, cause) = match generator(args) {
+        Ok(g) => g,
         Err(e) => return fail(e),
     };
-    let tasks = match tasks.map(|t| range(t, "tasks")).transpose() {
-        Ok(t) => t,
-        Err(e) => return fail(e),
-    };
-    let map = match MapKind::named(map, scale) {
-        Ok(m) => m,
-        Err(e) => return fail(format!("--map: {e}")),
-    };
-    let cause = if matches!(map, MapKind::Robocup(_)) {
-        "does not fit the map (are its roads narrower than the robots? see --scale)"
-    } else {
-        "is invalid (a bug)"
-    };
-    let generator = match (Generator::new(domain, robots, tasks, map), roof_survivors) {
-        (Generator::Icra2021(g), Some(share)) => {
-            Generator::Icra2021(itags::domain::icra2021::Icra2021 {
-                roof_survivors: share,
-                ..g
-            })
-        }
-        (_, Some(_)) => {
-            return fail(format!(
-                "--roof-survivors is for icra2021 only ({domain} has roof sites of its own)"
-            ))
-        }
-        (g, None) => g,
-    };
+    let (count, seed, out) = (args.count, args.seed, args.out.as_deref());
     if out.is_none() && count != 1 {
         return fail("give --out DIR to write more than one problem".to_string());
     }
@@ -86,4 +49,75 @@ pub fn generate(
         }
     }
     ExitCode::from(EXIT_OK)
+}
+
+/// The generator the arguments ask for, and what an invalid problem of it
+/// would mean.
+fn generator(args: &GenerateArgs) -> Result<(Generator, &'static str), String> {
+    let robots = args
+        .robots
+        .as_deref()
+        .map(|r| range(r, "robots"))
+        .transpose()?;
+    let tasks = args
+        .tasks
+        .as_deref()
+        .map(|t| range(t, "tasks"))
+        .transpose()?;
+    if args.domain == Domain::Mrta && (args.map.is_some() || args.scale.is_some()) {
+        return Err(
+            "--map and --scale are not for mrta: its map is an open 100 x 100 grid".to_string(),
+        );
+    }
+    let map = MapKind::named(args.map.as_deref().unwrap_or("blocks"), args.scale)
+        .map_err(|e| format!("--map: {e}"))?;
+    let cause = if matches!(map, MapKind::Robocup(_)) {
+        "does not fit the map (are its roads narrower than the robots? see --scale)"
+    } else {
+        "is invalid (a bug)"
+    };
+    let generator = with_options(Generator::new(args.domain, robots, tasks, map), args)?;
+    Ok((generator, cause))
+}
+
+/// `generator` with the options of one domain set; such an option given for
+/// another domain is an error.
+fn with_options(generator: Generator, args: &GenerateArgs) -> Result<Generator, String> {
+    let domain = args.domain;
+    let mrta_only = [
+        ("--skills", args.skills.is_some()),
+        ("--precedence", args.precedence.is_some()),
+        ("--return-depot", args.return_depot),
+    ];
+    if domain != Domain::Mrta {
+        if let Some((flag, _)) = mrta_only.iter().find(|(_, given)| *given) {
+            return Err(format!("{flag} is for mrta only, not {domain}"));
+        }
+    }
+    match (generator, args.roof_survivors) {
+        (Generator::Icra2021(g), Some(share)) => {
+            Ok(Generator::Icra2021(itags::domain::icra2021::Icra2021 {
+                roof_survivors: share,
+                ..g
+            }))
+        }
+        (Generator::Emergency(_), Some(_)) => Err(format!(
+            "--roof-survivors is for icra2021 only ({domain} has roof sites of its own)"
+        )),
+        (Generator::Mrta(_), Some(_)) => Err(format!(
+            "--roof-survivors is for icra2021 only ({domain} has no survivors)"
+        )),
+        (Generator::Mrta(g), None) => Ok(Generator::Mrta(itags::domain::mrta::Mrta {
+            skills: args.skills.map_or(g.skills, count),
+            precedence: args.precedence.map_or(g.precedence, count),
+            return_depot: args.return_depot,
+            ..g
+        })),
+        (g, None) => Ok(g),
+    }
+}
+
+/// A count from the command line, as large as fits.
+fn count(n: u64) -> usize {
+    usize::try_from(n).unwrap_or(usize::MAX)
 }

@@ -89,44 +89,12 @@ enum Command {
     /// when solved, 1 on bad input or when infeasible, 3 when a limit ended
     /// the run first, 4 when a baseline ended with tasks incomplete.
     Solve(SolveArgs),
-    /// Generate problems: `icra2021` (the paper's emergency-response domain)
-    /// or `emergency` (a richer one: fire trucks, ambulances, cranes,
-    /// drones; fires, survivors, medicine, damaged buildings). Deterministic
-    /// for a seed; every problem is valid. See docs/domains.md.
-    Generate {
-        /// The domain: icra2021 or emergency.
-        domain: itags::domain::Domain,
-        /// How many problems.
-        #[arg(long, default_value_t = 1)]
-        count: u64,
-        /// Seed of the first problem; the others take the next seeds.
-        #[arg(long, default_value_t = 0)]
-        seed: u64,
-        /// Robots per problem, `N` or `LO..HI` (default 6..12).
-        #[arg(long)]
-        robots: Option<String>,
-        /// Tasks per problem, `N` or `LO..HI` (default 12..45).
-        #[arg(long)]
-        tasks: Option<String>,
-        /// The map: blocks (random buildings, as the paper's), city (a
-        /// street grid), or PATH.gml, a RoboCup Rescue map with its
-        /// scenario.xml beside it (refuges become hospitals, civilians
-        /// survivors, agents robot starts). Problems refer to the map file
-        /// by a path relative to --out (without --out: as given).
-        #[arg(long, default_value = "blocks")]
-        map: String,
-        /// Multiplies a RoboCup map's coordinates (0.001 for millimetres).
-        #[arg(long)]
-        scale: Option<f64>,
-        /// icra2021 only: the share of survivors put on roofs, where only
-        /// aerial robots reach them (default 0, the paper's generator).
-        #[arg(long, value_parser = share)]
-        roof_survivors: Option<f64>,
-        /// Folder for the files (created if missing); standard output for a
-        /// single problem without it.
-        #[arg(long)]
-        out: Option<PathBuf>,
-    },
+    /// Generate problems: `icra2021` (the paper's emergency-response domain),
+    /// `emergency` (a richer one: fire trucks, ambulances, cranes, drones;
+    /// fires, survivors, medicine, damaged buildings) or `mrta` (a small
+    /// benchmark of 0/1 skills on an open grid). Deterministic for a seed;
+    /// every problem is valid. See docs/domains.md.
+    Generate(GenerateArgs),
     /// Run an experiment suite over a folder of problems: one JSON line per
     /// (problem, configuration) in the results file. Runs already in the
     /// file are skipped, so an interrupted experiment resumes.
@@ -249,6 +217,55 @@ pub struct SolveArgs {
     output: Option<PathBuf>,
 }
 
+#[derive(clap::Args)]
+pub struct GenerateArgs {
+    /// The domain: icra2021, emergency or mrta.
+    domain: itags::domain::Domain,
+    /// How many problems.
+    #[arg(long, default_value_t = 1)]
+    count: u64,
+    /// Seed of the first problem; the others take the next seeds.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Robots per problem, `N` or `LO..HI` (default 6..12; mrta 3).
+    #[arg(long)]
+    robots: Option<String>,
+    /// Tasks per problem, `N` or `LO..HI` (default 12..45; mrta 8, not
+    /// counting its end-depot task).
+    #[arg(long)]
+    tasks: Option<String>,
+    /// The map: blocks (random buildings, as the paper's; the default),
+    /// city (a street grid), or PATH.gml, a RoboCup Rescue map with its
+    /// scenario.xml beside it (refuges become hospitals, civilians
+    /// survivors, agents robot starts). Problems refer to the map file by a
+    /// path relative to --out (without --out: as given). Not for mrta,
+    /// whose map is an open grid.
+    #[arg(long)]
+    map: Option<String>,
+    /// Multiplies a RoboCup map's coordinates (0.001 for millimetres).
+    #[arg(long)]
+    scale: Option<f64>,
+    /// icra2021 only: the share of survivors put on roofs, where only
+    /// aerial robots reach them (default 0, the paper's generator).
+    #[arg(long, value_parser = share)]
+    roof_survivors: Option<f64>,
+    /// mrta only: the number of skills (default 3).
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+    skills: Option<u64>,
+    /// mrta only: random precedence pairs between the tasks, acyclic
+    /// (default 1; fewer when the tasks have fewer pairs).
+    #[arg(long)]
+    precedence: Option<u64>,
+    /// mrta only: the robots must end at a second depot, an `end-depot`
+    /// task after all others that every robot attends.
+    #[arg(long)]
+    return_depot: bool,
+    /// Folder for the files (created if missing); standard output for a
+    /// single problem without it.
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
 /// A number in [0, 1] (a clap value parser).
 fn share(text: &str) -> Result<f64, String> {
     match text.parse::<f64>() {
@@ -313,27 +330,7 @@ fn main() -> ExitCode {
             jobs,
             seed,
         ),
-        Command::Generate {
-            domain,
-            count,
-            seed,
-            robots,
-            tasks,
-            map,
-            scale,
-            roof_survivors,
-            out,
-        } => generate::generate(
-            domain,
-            count,
-            seed,
-            robots.as_deref(),
-            tasks.as_deref(),
-            &map,
-            scale,
-            roof_survivors,
-            out.as_deref(),
-        ),
+        Command::Generate(args) => generate::generate(&args),
         Command::Solve(args) => solve::solve(&args),
     }
 }

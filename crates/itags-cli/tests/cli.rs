@@ -487,6 +487,67 @@ fn generate_writes_valid_deterministic_problems() {
 }
 
 #[test]
+fn generate_mrta_takes_its_own_options_and_no_others() {
+    let run = |args: &[&str]| itags().arg("generate").args(args).output().unwrap();
+    let args = [
+        "mrta",
+        "--robots",
+        "3",
+        "--tasks",
+        "8",
+        "--skills",
+        "3",
+        "--precedence",
+        "4",
+        "--return-depot",
+        "--seed",
+        "1",
+    ];
+    let (a, b) = (run(&args), run(&args));
+    assert!(a.status.success(), "{}", String::from_utf8_lossy(&a.stderr));
+    assert_eq!(a.stdout, b.stdout, "same seed, same bytes");
+    let file: serde_json::Value = serde_json::from_slice(&a.stdout).unwrap();
+    assert_eq!(file["name"], "mrta-1");
+    assert_eq!(file["robots"].as_array().unwrap().len(), 3);
+    let tasks = file["tasks"].as_array().unwrap();
+    assert_eq!(tasks.len(), 9);
+    assert_eq!(tasks[8]["name"], "end-depot");
+    assert_eq!(tasks[8]["duration"], 0.0);
+    assert_eq!(file["precedence"].as_array().unwrap().len(), 4 + 8);
+    assert_eq!(file["map"], "open");
+    // Defaults: 3 robots, 8 tasks, 3 skills, one precedence pair.
+    let plain: serde_json::Value = serde_json::from_slice(&run(&["mrta"]).stdout).unwrap();
+    assert_eq!(plain["traits"].as_array().unwrap().len(), 3);
+    assert_eq!(plain["tasks"].as_array().unwrap().len(), 8);
+    assert_eq!(plain["precedence"].as_array().unwrap().len(), 1);
+    for (args, message) in [
+        (
+            &["emergency", "--skills", "2"][..],
+            "--skills is for mrta only",
+        ),
+        (
+            &["icra2021", "--return-depot"][..],
+            "--return-depot is for mrta only",
+        ),
+        (
+            &["icra2021", "--precedence", "2"][..],
+            "--precedence is for mrta only",
+        ),
+        (&["mrta", "--map", "city"][..], "not for mrta"),
+        (
+            &["mrta", "--roof-survivors", "0.5"][..],
+            "for icra2021 only",
+        ),
+    ] {
+        let out = run(args);
+        assert_eq!(out.status.code(), Some(1), "{args:?}");
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(stderr.contains(message), "{args:?}: {stderr}");
+    }
+    assert_eq!(run(&["mrta", "--skills", "0"]).status.code(), Some(2));
+}
+
+#[test]
 fn experiment_writes_a_line_per_run_and_resumes() {
     let dir = std::env::temp_dir().join(format!("itags-cli-experiment-{}", std::process::id()));
     let problems = dir.join("problems");
