@@ -650,6 +650,24 @@ fn mrta_problems_are_deterministic_valid_and_skill_feasible() {
         assert_trait_feasible(&p, None);
     }
     assert_ne!(Mrta::default().generate(1), Mrta::default().generate(2));
+    // The precedence count changes the pairs only.
+    for seed in 0..5 {
+        let none = Mrta {
+            precedence: 0,
+            ..Mrta::default()
+        }
+        .generate(seed);
+        let some = Mrta {
+            precedence: 5,
+            ..Mrta::default()
+        }
+        .generate(seed);
+        assert_eq!((none.precedence.len(), some.precedence.len()), (0, 5));
+        assert_eq!(
+            (&none.species, &none.tasks, &none.places),
+            (&some.species, &some.tasks, &some.places)
+        );
+    }
     // Pinned draws of seed 1, so that a seed keeps naming the same problem.
     let (p, _) = Problem::from_file(&Mrta::default().generate(1), None).unwrap();
     assert_eq!(place(&p, "depot"), Point::new(73.0, 37.0));
