@@ -100,7 +100,7 @@ fn exact_matches_brute_force_on_tiny_random_problems() {
         itags_worse += usize::from(first > optimum * (1.0 + 1e-9));
         compared += 1;
     }
-    eprintln!("{compared} compared; ITAGS (improved 1 s) above the optimum on {itags_worse}");
+    eprintln!("{compared} compared; ITAGS above the optimum on {itags_worse}");
     assert!(compared >= 80, "only {compared} compared");
     assert!(
         itags_worse >= 3,

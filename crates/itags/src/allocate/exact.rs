@@ -5,7 +5,7 @@
 //! forward pass every other algorithm uses (see the scheduling layer). The
 //! branch and bound appends one ready task with one coalition at a time and
 //! times it at once, so each node is a schedule prefix; it starts from the
-//! incumbent of ITAGS (improved for up to a second) and prunes a prefix
+//! incumbent of ITAGS (its first solution) and prunes a prefix
 //! when a lower bound on every completion cannot beat the incumbent.
 //!
 //! What keeps it small, each sound when a robot's travel times obey the
@@ -21,7 +21,7 @@
 //!   predecessors allow and its fastest coalition can arrive from where its
 //!   robots are now (a robot that does other tasks first arrives later).
 
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 use super::search::{self, Run};
 use super::{ExactStats, Progress, SearchOptions, SearchOutcome, SearchStats};
@@ -35,8 +35,6 @@ use crate::solution::Status;
 const MAX_ROBOTS: usize = 20;
 /// Task sets are bit masks.
 const MAX_TASKS: usize = 64;
-/// ITAGS's improvement phase before the branch and bound, at most.
-const INCUMBENT_IMPROVE: Duration = Duration::from_secs(1);
 
 /// Travel and execution times of every robot, from the motion layer (NaN:
 /// no path).
@@ -317,12 +315,9 @@ pub(super) fn run(
         return out.outcome(stats, (Status::Limit, Some(why), None));
     }
     let deadline = options.time_limit.and_then(|t| clock.checked_add(t));
-    let left = deadline.map_or(INCUMBENT_IMPROVE, |d| {
-        d.saturating_duration_since(Instant::now())
-    });
     let itags = SearchOptions {
         sequential: false,
-        improve: Some(left.min(INCUMBENT_IMPROVE)),
+        improve: None,
         ..options.clone()
     };
     let first = search::run(problem, motion, &itags, clock, progress);

@@ -3,11 +3,17 @@
 //! drop a robot a task does not need, replace a task's member by another
 //! robot, swap two robots between two tasks. Each neighbour is scheduled
 //! from the incumbent's task order by tabu search; the best neighbour of
-//! the first batch that beats the incumbent becomes the incumbent, until no
-//! neighbour does (a local optimum) or the time is up.
+//! the first batch that beats the incumbent becomes the incumbent. When no
+//! neighbour does, the incumbent's order is kicked (random swaps of
+//! adjacent tasks that precedence leaves free) and searched again by tabu
+//! search, a batch of kicks at a time; the local search ends after a few
+//! batches that find nothing better (a local optimum), or when the time
+//! is up.
 
 use std::time::Instant;
 
+use rand::{Rng, SeedableRng};
+use rand_pcg::Pcg64Mcg;
 use rayon::prelude::*;
 
 use crate::problem::traits::task_mismatch;
@@ -88,8 +94,11 @@ fn moves(problem: &Problem, alloc: &Allocation) -> Vec<Move> {
     drops.into_iter().chain(replaces).chain(swaps).collect()
 }
 
-/// Neighbours scheduled at once, between two looks at the clock.
+/// Neighbours scheduled at once, between two looks at the clock; also the
+/// kicked orders tried at once.
 const BATCH: usize = 16;
+/// Batches of kicks that find nothing better before the search ends.
+const IDLE_KICKS: usize = 3;
 
 /// How an improvement phase went.
 pub(super) struct Improved {
@@ -107,11 +116,11 @@ pub(super) struct Improved {
 }
 
 /// Improves `(alloc, schedule)` until a local optimum or `deadline`, with
-/// `iterations` of tabu search per neighbour; `found(makespan)` hears of
-/// each new incumbent.
+/// `iterations` of tabu search per neighbour, kicks drawn from `seed`;
+/// `found(makespan)` hears of each new incumbent.
 pub(super) fn improve(
     scheduler: &Scheduler,
-    iterations: usize,
+    (iterations, seed): (usize, u64),
     (alloc, schedule): (Allocation, Schedule),
     clock: Instant,
     deadline: Instant,
@@ -160,7 +169,58 @@ pub(super) fn improve(
                 continue 'outer;
             }
         }
+        for round in 0..IDLE_KICKS {
+            if Instant::now() >= deadline {
+                return out;
+            }
+            let kicks = seed ^ (out.improvements << 8 | round as u64);
+            let better = kick(scheduler, iterations, &out, kicks);
+            out.evaluated += BATCH as u64;
+            if let Some(better) = better {
+                found(better.makespan);
+                out.schedule = better;
+                out.improvements += 1;
+                out.last = Some(clock.elapsed().as_secs_f64());
+                continue 'outer;
+            }
+        }
         out.converged = true;
         return out;
     }
+}
+
+/// The best of a batch of kicked orders of the incumbent, each searched by
+/// tabu search, if it beats the incumbent.
+fn kick(scheduler: &Scheduler, iterations: usize, out: &Improved, seed: u64) -> Option<Schedule> {
+    let prepared = scheduler.prepare(&out.alloc).ok()?;
+    let net = scheduler.problem().network();
+    let n = out.schedule.order.len();
+    if n < 2 {
+        return None;
+    }
+    let mut rng = Pcg64Mcg::seed_from_u64(seed);
+    let orders: Vec<Schedule> = (0..BATCH)
+        .map(|_| {
+            let mut order = out.schedule.order.clone();
+            for _ in 0..rng.gen_range(1..=n) {
+                let i = rng.gen_range(0..n - 1);
+                if !net.precedes(order[i].index(), order[i + 1].index()) {
+                    order.swap(i, i + 1);
+                }
+            }
+            Schedule {
+                order,
+                ..out.schedule.clone()
+            }
+        })
+        .collect();
+    let bar = out.schedule.makespan * (1.0 - 1e-9);
+    let tried: Vec<Schedule> = orders
+        .par_iter()
+        .filter_map(|o| prepared.improve(o, iterations).ok())
+        .collect();
+    tried
+        .into_iter()
+        .filter(|s| s.makespan < bar)
+        .reduce(|a, b| if b.makespan < a.makespan { b } else { a })
 }

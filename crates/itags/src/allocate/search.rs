@@ -341,6 +341,7 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
         report: &mut ImproveStats,
     ) -> (Allocation, Schedule) {
         let (clock, iterations) = (self.clock, self.options.tabu.iterations);
+        let seed = self.options.seed;
         let (progress, mut last_report) = (&mut self.progress, self.last_report);
         let stats = &self.stats;
         let scheduler = &self.scheduler;
@@ -360,7 +361,7 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
         };
         tell(found.1.makespan);
         let out = timed(&mut self.scheduling, || {
-            improve(scheduler, iterations, found, clock, deadline, tell)
+            improve(scheduler, (iterations, seed), found, clock, deadline, tell)
         });
         self.last_report = last_report;
         report.improvements += out.improvements;

@@ -3,10 +3,11 @@
 
 use super::instance::View;
 use super::Prepared;
-use crate::problem::traits::trait_unmet;
+use crate::problem::traits::{trait_unmet, unmet};
 use crate::problem::{PointId, Problem, RobotId, TaskId};
 
-/// A sound lower bound on the optimal makespan of `problem`.
+/// A sound lower bound on the optimal makespan of `problem`: the larger of
+/// two.
 ///
 /// The precedence critical path where each task takes its duration plus
 /// the least time any coalition that can meet it needs to go from its
@@ -18,6 +19,10 @@ use crate::problem::{PointId, Problem, RobotId, TaskId};
 /// by the triangle inequality). Straight lines keep the bound free of
 /// motion queries, so it costs O(tasks x robots x traits) on any map.
 ///
+/// And the busiest robot's work: the tasks that need a trait keep robots
+/// with it busy (at least as many as it takes to bring the amount needed)
+/// for their durations, and some robot does at least its share.
+///
 /// ```
 /// use itags::schedule::lower_bound;
 /// let (problem, _) = itags::Problem::load(std::path::Path::new("../../examples/tiny.json")).unwrap();
@@ -27,7 +32,7 @@ use crate::problem::{PointId, Problem, RobotId, TaskId};
 /// ```
 pub fn lower_bound(problem: &Problem) -> f64 {
     let y = problem.desired_traits();
-    critical_path(problem, |t| {
+    let path = critical_path(problem, |t| {
         let (mut release, mut moving) = (0.0f64, 0.0f64);
         for u in (0..problem.traits().len()).filter(|&u| y.get(t, u) > 0.0) {
             let (arrive, go) = fastest(problem, t, u, |_| true);
@@ -35,7 +40,49 @@ pub fn lower_bound(problem: &Problem) -> f64 {
             moving = moving.max(go);
         }
         (release, problem.tasks()[t].duration + moving)
-    })
+    });
+    path.max(load_bound(problem))
+}
+
+/// The busiest robot's work: for each trait, the tasks that need it keep
+/// at least as many robots that have it busy for their durations as it
+/// takes to bring the amount they need, and those robots share that work.
+/// Some robot works at least the average, and nobody works past the
+/// makespan.
+fn load_bound(problem: &Problem) -> f64 {
+    let (y, q) = (problem.desired_traits(), problem.robot_traits());
+    let robots = problem.robots().len();
+    let mut bound = 0.0f64;
+    for u in 0..problem.traits().len() {
+        let mut have: Vec<f64> = (0..robots)
+            .map(|r| q.get(r, u))
+            .filter(|&v| v > 0.0)
+            .collect();
+        if have.is_empty() {
+            continue;
+        }
+        have.sort_by(|a, b| b.total_cmp(a));
+        let mut work = 0.0;
+        for (t, task) in problem.tasks().iter().enumerate() {
+            let need = y.get(t, u);
+            if need <= 0.0 {
+                continue;
+            }
+            // The fewest robots that bring `need`, the strongest first.
+            let mut sum = 0.0;
+            let fewest = have
+                .iter()
+                .take_while(|&&v| {
+                    let short = unmet(need, sum) > 0.0;
+                    sum += v;
+                    short
+                })
+                .count();
+            work += task.duration * fewest as f64;
+        }
+        bound = bound.max(work / have.len() as f64);
+    }
+    bound
 }
 
 impl Prepared<'_, '_> {
@@ -65,6 +112,7 @@ impl Prepared<'_, '_> {
             }
             (release, exec)
         })
+        .max(load_bound(problem))
     }
 }
 
