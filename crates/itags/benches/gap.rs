@@ -1,0 +1,158 @@
+//! The optimality-gap benchmark (issue 13): on generated instances of the
+//! published benchmark form (`mrta`: 3 robots with 0/1 skills, 8 tasks, a
+//! return depot), the exact solver's optimum against ITAGS alone and ITAGS
+//! with `--improve`. Prints one Markdown table.
+//!
+//! ```text
+//! cargo bench -p itags --bench gap -- [--count N] [--improve SECONDS] [--alpha A]
+//! ```
+//!
+//! Defaults: 100 instances (seeds 0 to 99), `--improve 1`, alpha 0.5. Every
+//! solution is verified; the bench exits non-zero if one fails, or if the
+//! exact solver does not prove an optimum within its 60 s limit.
+
+use std::process::ExitCode;
+use std::time::Duration;
+
+use itags::domain::mrta::Mrta;
+use itags::stats::median;
+use itags::{verify, Algorithm, Problem, SolveOptions, Solver, Status};
+
+struct Args {
+    count: u64,
+    improve: f64,
+    alpha: f64,
+    bench: bool,
+}
+
+fn parse_args() -> Result<Args, String> {
+    let mut a = Args {
+        count: 100,
+        improve: 1.0,
+        alpha: 0.5,
+        bench: false,
+    };
+    let mut args = std::env::args().skip(1);
+    while let Some(arg) = args.next() {
+        let mut value = |name: &str| args.next().ok_or(format!("{name} needs a value"));
+        match arg.as_str() {
+            "--bench" => a.bench = true,
+            "--count" => {
+                a.count = value("--count")?
+                    .parse()
+                    .map_err(|e| format!("--count: {e}"))?
+            }
+            "--improve" => {
+                a.improve = value("--improve")?
+                    .parse()
+                    .map_err(|e| format!("--improve: {e}"))?
+            }
+            "--alpha" => {
+                a.alpha = value("--alpha")?
+                    .parse()
+                    .map_err(|e| format!("--alpha: {e}"))?
+            }
+            other if other.starts_with('-') => return Err(format!("unknown option {other}")),
+            _ => {} // a cargo bench filter
+        }
+    }
+    if !(a.improve > 0.0 && a.improve.is_finite()) {
+        return Err("--improve: give seconds, above 0".to_string());
+    }
+    Ok(a)
+}
+
+/// Gaps (makespan over the optimum, minus 1) of one configuration.
+#[derive(Default)]
+struct Gaps(Vec<f64>);
+
+impl Gaps {
+    fn row(&self, name: &str) -> String {
+        let g = &self.0;
+        let mean = g.iter().sum::<f64>() / g.len().max(1) as f64;
+        let worst = g.iter().copied().fold(0.0, f64::max);
+        let optimal = g.iter().filter(|&&x| x <= 1e-9).count();
+        format!(
+            "| {name} | {:.2} % | {:.2} % | {:.1} % | {optimal} of {} |",
+            100.0 * mean,
+            100.0 * median(g.clone()),
+            100.0 * worst,
+            g.len()
+        )
+    }
+}
+
+fn main() -> ExitCode {
+    let args = match parse_args() {
+        Ok(a) => a,
+        Err(e) => {
+            eprintln!("gap: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    if !args.bench {
+        return ExitCode::SUCCESS; // `cargo test --benches`: nothing to time
+    }
+    let generator = Mrta {
+        return_depot: true,
+        ..Mrta::default()
+    };
+    let (mut plain, mut improved) = (Gaps::default(), Gaps::default());
+    let mut exact_seconds = Vec::new();
+    let mut failed = false;
+    for seed in 0..args.count {
+        let (problem, _) = Problem::from_file(&generator.generate(seed), None).expect("valid");
+        let base = SolveOptions {
+            alpha: args.alpha,
+            ..SolveOptions::from_problem(&problem)
+        };
+        let run = |options: SolveOptions| {
+            let o = Solver::new(&problem, options).solve();
+            let ok = o.status == Status::Solved && verify(&problem, &o.solution).is_empty();
+            (o, ok)
+        };
+        let (exact, ok) = run(SolveOptions {
+            algorithm: Algorithm::Exact,
+            time_limit: Some(Duration::from_secs(60)),
+            ..base.clone()
+        });
+        let proven = exact.stats.exact.as_ref().is_some_and(|e| e.proven_optimal);
+        if !ok || !proven {
+            eprintln!("gap: seed {seed}: exact {} (proven {proven})", exact.status);
+            failed = true;
+            continue;
+        }
+        exact_seconds.push(exact.stats.seconds);
+        let optimum = exact.solution.makespan.unwrap_or(f64::NAN);
+        for (gaps, improve) in [(&mut plain, None), (&mut improved, Some(args.improve))] {
+            let (o, ok) = run(SolveOptions {
+                improve: improve.map(Duration::from_secs_f64),
+                ..base.clone()
+            });
+            if !ok {
+                eprintln!("gap: seed {seed}: itags {} or unverified", o.status);
+                failed = true;
+                continue;
+            }
+            gaps.0
+                .push(o.solution.makespan.unwrap_or(f64::NAN) / optimum - 1.0);
+        }
+    }
+    println!(
+        "mrta, 3 robots x 8 tasks, return depot, {} instances, alpha {}; exact: median {:.3} s, slowest {:.3} s",
+        args.count,
+        args.alpha,
+        median(exact_seconds.clone()),
+        exact_seconds.iter().copied().fold(0.0, f64::max)
+    );
+    println!();
+    println!("| | mean gap | median gap | worst gap | optimal |");
+    println!("|---|---|---|---|---|");
+    println!("{}", plain.row("ITAGS"));
+    println!("{}", improved.row(&format!("--improve {}", args.improve)));
+    if failed {
+        ExitCode::FAILURE
+    } else {
+        ExitCode::SUCCESS
+    }
+}
