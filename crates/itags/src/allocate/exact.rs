@@ -154,6 +154,9 @@ struct Bb<'a> {
     nodes: u64,
     deadline: Option<Instant>,
     stopped: bool,
+    /// The least bound of the prefixes left unsearched when stopped: with
+    /// the incumbent, a bound on the optimum.
+    frontier: f64,
 }
 
 impl Bb<'_> {
@@ -226,6 +229,8 @@ impl Bb<'_> {
             self.stopped = true;
         }
         if self.stopped {
+            // Not searched: its bound stays open.
+            self.frontier = self.frontier.min(self.bound(p));
             return;
         }
         let n = p.end.len();
@@ -238,7 +243,7 @@ impl Bb<'_> {
         }
         let net = self.problem.network();
         let prev = p.order.last().copied();
-        let mut next: Vec<(f64, usize, u32, f64)> = Vec::new();
+        let mut next: Vec<(f64, usize, u32)> = Vec::new();
         for t in (0..n).filter(|&t| p.done >> t & 1 == 0) {
             if net.predecessors(t).iter().any(|&a| p.done >> a & 1 == 0) {
                 continue;
@@ -248,42 +253,72 @@ impl Bb<'_> {
                     continue;
                 }
                 if let Some((_, end)) = self.timing(p, t, mask, exec) {
-                    next.push((end, t, mask, exec));
+                    next.push((end, t, mask));
                 }
             }
         }
         next.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
-        for (end, t, mask, _) in next {
+        for (i, &(end, t, mask)) in next.iter().enumerate() {
+            if self.stopped {
+                // The siblings not searched keep their bounds open.
+                for &(end, t, mask) in &next[i..] {
+                    let saved = p.push(t, mask, end);
+                    self.frontier = self.frontier.min(self.bound(p));
+                    p.pop(saved);
+                }
+                return;
+            }
             if p.makespan.max(end) >= self.incumbent * (1.0 - 1e-9) {
                 continue;
             }
-            let saved: Vec<(usize, f64, usize)> = (0..p.free.len())
-                .filter(|&r| mask >> r & 1 == 1)
-                .map(|r| (r, p.free[r], p.last[r]))
-                .collect();
-            let makespan = p.makespan;
-            for &(r, _, _) in &saved {
-                p.free[r] = end;
-                p.last[r] = t;
-            }
-            p.end[t] = end;
-            p.done |= 1 << t;
-            p.order.push((t, mask));
-            p.makespan = makespan.max(end);
+            let saved = p.push(t, mask, end);
             if self.bound(p) < self.incumbent * (1.0 - 1e-9) {
                 self.search(p);
             }
-            p.order.pop();
-            p.done &= !(1 << t);
-            p.end[t] = 0.0;
-            p.makespan = makespan;
-            for (r, free, last) in saved {
-                p.free[r] = free;
-                p.last[r] = last;
-            }
-            if self.stopped {
-                return;
-            }
+            p.pop(saved);
+        }
+    }
+}
+
+/// What [`Prefix::push`] changed, for [`Prefix::pop`].
+struct Saved {
+    task: usize,
+    makespan: f64,
+    robots: Vec<(usize, f64, usize)>,
+}
+
+impl Prefix {
+    /// Appends task `t` with coalition `mask`, ending at `end`.
+    fn push(&mut self, t: usize, mask: u32, end: f64) -> Saved {
+        let robots: Vec<(usize, f64, usize)> = (0..self.free.len())
+            .filter(|&r| mask >> r & 1 == 1)
+            .map(|r| (r, self.free[r], self.last[r]))
+            .collect();
+        for &(r, _, _) in &robots {
+            self.free[r] = end;
+            self.last[r] = t;
+        }
+        let saved = Saved {
+            task: t,
+            makespan: self.makespan,
+            robots,
+        };
+        self.end[t] = end;
+        self.done |= 1 << t;
+        self.order.push((t, mask));
+        self.makespan = self.makespan.max(end);
+        saved
+    }
+
+    /// Undoes the last [`Prefix::push`].
+    fn pop(&mut self, saved: Saved) {
+        self.order.pop();
+        self.done &= !(1 << saved.task);
+        self.end[saved.task] = 0.0;
+        self.makespan = saved.makespan;
+        for (r, free, last) in saved.robots {
+            self.free[r] = free;
+            self.last[r] = last;
         }
     }
 }
@@ -345,10 +380,14 @@ pub(super) fn run(
         exact_nodes: bb.nodes,
     });
     if let Some((_, s)) = &found {
-        if finished {
-            // Optimal: the bound meets the answer.
-            stats.lower_bound = stats.lower_bound.max(s.makespan);
-        }
+        // Finished, the answer is optimal and the bound meets it; stopped,
+        // no schedule left unsearched can beat the least open bound.
+        let proven = if finished {
+            s.makespan
+        } else {
+            bb.frontier.min(s.makespan)
+        };
+        stats.lower_bound = stats.lower_bound.max(proven);
     }
     let limit = || {
         let t = options.time_limit.unwrap_or_default().as_secs_f64();
@@ -395,6 +434,7 @@ fn branch_and_bound<'a>(
         nodes: 0,
         deadline,
         stopped: false,
+        frontier: f64::INFINITY,
     };
     let mut prefix = Prefix {
         done: 0,
