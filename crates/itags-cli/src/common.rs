@@ -64,11 +64,16 @@ pub fn motion_choice(
     )
 }
 
-/// A positive, finite number of seconds (a clap value parser).
+/// A positive number of seconds, at most `ranges::SECONDS` (a clap value
+/// parser).
 pub fn positive_seconds(text: &str) -> Result<f64, String> {
+    let max = itags::problem::ranges::SECONDS;
     match text.parse::<f64>() {
-        Ok(t) if t.is_finite() && t > 0.0 && t < 1e9 => Ok(t),
-        _ => Err(format!("{text:?} is not a positive number of seconds")),
+        Ok(t) if t.is_finite() && t > 0.0 && t <= max => Ok(t),
+        _ => Err(format!(
+            "{text:?} is not a number of seconds above 0 and at most {}",
+            itags::problem::ranges::num(max)
+        )),
     }
 }
 

@@ -187,7 +187,7 @@ pub struct SolveArgs {
     #[arg(long)]
     planner: Option<PlannerKind>,
     /// Wall-time limit in seconds.
-    #[arg(long)]
+    #[arg(long, value_parser = common::positive_seconds)]
     time_limit: Option<f64>,
     /// Limit on expanded search nodes.
     #[arg(long)]

@@ -23,11 +23,6 @@ pub fn solve(args: &SolveArgs) -> ExitCode {
     options.algorithm = args.algorithm.unwrap_or(options.algorithm);
     options.planner = args.planner.unwrap_or(options.planner);
     if let Some(t) = args.time_limit {
-        if !(t.is_finite() && t > 0.0) {
-            return fail(format!(
-                "--time-limit {t} must be a positive number of seconds"
-            ));
-        }
         options.time_limit = Some(std::time::Duration::from_secs_f64(t));
     }
     options.node_limit = args.node_limit.or(options.node_limit);

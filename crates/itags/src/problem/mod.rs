@@ -28,6 +28,7 @@ pub mod file;
 mod json;
 mod locate;
 mod network;
+pub mod ranges;
 pub mod robocup;
 mod solver;
 pub mod traits;

@@ -6,7 +6,7 @@ use super::places::Sites;
 use super::{item_name, root, Checker};
 use crate::problem::diagnostic::{Diagnostic, JsonPath};
 use crate::problem::file::SpeciesSpec;
-use crate::problem::{Robot, Species, SpeciesId, Task};
+use crate::problem::{ranges, Robot, Species, SpeciesId, Task};
 
 /// Checks every species, then their names. A species is `None` when it
 /// cannot be built at all.
@@ -33,8 +33,22 @@ pub(super) fn all_species<'f>(c: &mut Checker<'f>) -> (Vec<Option<Species>>, Nam
 fn species(c: &mut Checker, s: &SpeciesSpec, path: JsonPath) -> Option<Species> {
     let item = item_name("species", &s.name);
     let traits = c.trait_row(&s.traits, path.key("traits"), &item);
-    let speed_ok = c.number(s.speed, path.key("speed"), &item, "speed", true);
-    let radius_ok = c.number(s.radius, path.key("radius"), &item, "radius", false);
+    let speed_ok = c.in_range(
+        s.speed,
+        path.key("speed"),
+        &item,
+        "speed",
+        ranges::SPEED,
+        (true, false),
+    );
+    let radius_ok = c.in_range(
+        s.radius,
+        path.key("radius"),
+        &item,
+        "radius",
+        ranges::RADIUS,
+        (false, true),
+    );
     if s.space.trim().is_empty() {
         c.error(
             Diagnostic::error(path.key("space"), "space is empty")
@@ -102,7 +116,13 @@ pub(super) fn tasks<'f>(c: &mut Checker<'f>, sites: &Sites) -> (Vec<Option<Task>
         let path = root().key("tasks").index(i);
         let item = item_name("task", &t.name);
         let requires = c.trait_row(&t.requires, path.key("requires"), &item);
-        let duration_ok = c.number(t.duration, path.key("duration"), &item, "duration", false);
+        let duration_ok = c.number(
+            t.duration,
+            path.key("duration"),
+            &item,
+            "duration",
+            (false, ranges::DURATION),
+        );
         let from = sites.resolve(c, &t.from, path.key("from"), &item);
         let to = match &t.to {
             Some(spec) => sites.resolve(c, spec, path.key("to"), &item),

@@ -19,6 +19,19 @@ pub(super) type MapOutcome = (Option<Map>, Option<PolygonMap>, Vec<(String, Poin
 /// spaces are sound.
 type Areas = (Vec<(Obstacle, bool)>, Vec<(Region, bool)>);
 
+/// Why point `p` is too far from the origin for the solver, or None.
+pub(super) fn too_far(p: Point) -> Option<String> {
+    use crate::problem::ranges::{num, COORDINATE};
+    (p.x.abs() > COORDINATE || p.y.abs() > COORDINATE).then(|| {
+        format!(
+            "point ({}, {}) is farther than {} m from the origin in x or y",
+            num(p.x),
+            num(p.y),
+            num(COORDINATE)
+        )
+    })
+}
+
 /// Checks a point is finite and, when the map has bounds, inside them.
 pub(super) fn check_point(
     c: &mut Checker,
@@ -29,6 +42,14 @@ pub(super) fn check_point(
 ) -> bool {
     if !p.is_finite() {
         c.error(Diagnostic::error(path.clone(), "point is not finite").item(item));
+        return false;
+    }
+    if let Some(why) = too_far(p) {
+        c.error(
+            Diagnostic::error(path.clone(), why)
+                .item(item)
+                .help(super::RANGES_HELP),
+        );
         return false;
     }
     if let Some(b) = bounds {
@@ -81,6 +102,13 @@ fn map_file(c: &mut Checker, o: &MapObject, file: &str, base: Option<&Path>) -> 
             return (None, None, Vec::new());
         }
     };
+    if let Some(why) = too_far(m.bounds.min).or_else(|| too_far(m.bounds.max)) {
+        c.error(
+            Diagnostic::error(path.key("file"), format!("the map's extent: {why}"))
+                .help("scale the map down with \"scale\" (0.001 for millimetres)"),
+        );
+        return (None, None, Vec::new());
+    }
     let ground = c.space("ground");
     let geometry = PolygonMap {
         bounds: m.bounds,
@@ -197,9 +225,19 @@ fn inline_map(c: &mut Checker, o: &MapObject) -> MapOutcome {
         );
         return (None, None, Vec::new());
     };
-    let bounds_ok =
-        b.min.is_finite() && b.max.is_finite() && b.min.x < b.max.x && b.min.y < b.max.y;
-    if !bounds_ok {
+    let far = too_far(b.min).or_else(|| too_far(b.max));
+    if let Some(why) = &far {
+        c.error(
+            Diagnostic::error(path.key("bounds"), format!("bounds: {why}"))
+                .help(super::RANGES_HELP),
+        );
+    }
+    let bounds_ok = far.is_none()
+        && b.min.is_finite()
+        && b.max.is_finite()
+        && b.min.x < b.max.x
+        && b.min.y < b.max.y;
+    if !bounds_ok && far.is_none() {
         c.error(
             Diagnostic::error(
                 path.key("bounds"),

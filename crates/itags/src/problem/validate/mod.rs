@@ -27,10 +27,15 @@ use self::precedence::{Order, Pair};
 use super::diagnostic::{Diagnostic, JsonPath, Report, Segment};
 use super::file::{Entries, ProblemFile, PROBLEM_FORMAT};
 use super::locate::locate;
+use super::ranges::{self, out_of_range};
 use super::{
     Map, Place, PointId, Problem, Robot, SpaceId, Species, Task, TaskId, TraitMatrix, Validated,
 };
 use crate::geometry::{check_ring, Point, RingDefect};
+
+/// The hint of a number outside its range.
+const RANGES_HELP: &str =
+    "itags keeps numbers in ranges within which every time it computes stays finite and precise; see \"Ranges\" in docs/format.md";
 
 /// Reads JSON text and validates it: syntax, format tag and shape errors
 /// stop at the first; then unknown keys and every validation diagnostic,
@@ -248,20 +253,37 @@ impl<'a> Checker<'a> {
         }
     }
 
-    /// A finite number that must be >= 0 (or > 0 when `positive`).
-    fn number(&mut self, v: f64, path: JsonPath, item: &str, what: &str, positive: bool) -> bool {
-        let bad = if !v.is_finite() {
-            Some(format!("{what} is not a finite number"))
-        } else if positive && v <= 0.0 {
-            Some(format!("{what} is {v}; it must be greater than 0"))
-        } else if v < 0.0 {
-            Some(format!("{what} is {v}; it must not be negative"))
-        } else {
-            None
-        };
-        match bad {
+    /// A finite number that must be >= 0 (or > 0 when `positive`) and at
+    /// most `max` (see [`ranges`](crate::problem::ranges)).
+    fn number(
+        &mut self,
+        v: f64,
+        path: JsonPath,
+        item: &str,
+        what: &str,
+        (positive, max): (bool, f64),
+    ) -> bool {
+        self.in_range(v, path, item, what, (0.0, max), (positive, false))
+    }
+
+    /// A finite number in `range`; `positive`: 0 is out, `zero_ok`: 0 is
+    /// in (see [`out_of_range`]).
+    fn in_range(
+        &mut self,
+        v: f64,
+        path: JsonPath,
+        item: &str,
+        what: &str,
+        range: (f64, f64),
+        (positive, zero_ok): (bool, bool),
+    ) -> bool {
+        match out_of_range(v, what, range, positive, zero_ok) {
             Some(msg) => {
-                self.error(Diagnostic::error(path, msg).item(item));
+                let mut d = Diagnostic::error(path, msg).item(item);
+                if v.is_finite() && v > 0.0 && (v < range.0 || v > range.1) {
+                    d = d.help(RANGES_HELP);
+                }
+                self.error(d);
                 false
             }
             None => true,
@@ -285,7 +307,13 @@ impl<'a> Checker<'a> {
             let Some(u) = self.traits.resolve(name, &at, item, &mut self.diags) else {
                 continue;
             };
-            if self.number(*value, at, item, &format!("trait \"{name}\""), false) {
+            if self.number(
+                *value,
+                at,
+                item,
+                &format!("trait \"{name}\""),
+                (false, ranges::TRAIT),
+            ) {
                 row[u] = *value;
             }
         }
@@ -293,6 +321,10 @@ impl<'a> Checker<'a> {
     }
 
     fn polygon(&mut self, polygon: &[Point], path: JsonPath, item: &str) -> bool {
+        if let Some(why) = polygon.iter().find_map(|&p| map::too_far(p)) {
+            self.error(Diagnostic::error(path, why).item(item).help(RANGES_HELP));
+            return false;
+        }
         let message = match check_ring(polygon) {
             Ok(()) => return true,
             Err(RingDefect::TooFewPoints(n)) => {

@@ -5,7 +5,7 @@ use super::{root, Checker};
 use crate::names::UnknownName;
 use crate::problem::diagnostic::Diagnostic;
 use crate::problem::file::SolverSpec;
-use crate::problem::{Algorithm, PlannerKind};
+use crate::problem::{ranges, Algorithm, PlannerKind};
 
 /// Checks the `solver` options a problem file carries.
 pub(super) fn solver(c: &mut Checker, s: &SolverSpec) {
@@ -46,10 +46,22 @@ pub(super) fn solver(c: &mut Checker, s: &SolverSpec) {
         }
     }
     if let Some(t) = s.time_limit {
-        c.number(t, path.key("time_limit"), "solver", "time_limit", true);
+        c.number(
+            t,
+            path.key("time_limit"),
+            "solver",
+            "time_limit",
+            (true, ranges::SECONDS),
+        );
     }
     if let Some(t) = s.improve {
-        c.number(t, path.key("improve"), "solver", "improve", true);
+        c.number(
+            t,
+            path.key("improve"),
+            "solver",
+            "improve",
+            (true, ranges::SECONDS),
+        );
     }
     for (key, v) in [("node_limit", s.node_limit), ("open_limit", s.open_limit)] {
         if v == Some(0) {
