@@ -28,7 +28,14 @@ pub fn fail(msg: String) -> ExitCode {
 /// Loads a problem, printing its errors (and nothing else) when invalid.
 pub fn load(path: &std::path::Path) -> Option<Problem> {
     match Problem::load(path) {
-        Ok((problem, _)) => Some(problem),
+        Ok((problem, warnings)) => {
+            // Every command that reads a problem says what is suspicious.
+            eprint!(
+                "{}",
+                itags::problem::render(&warnings, Some(&path.display().to_string()))
+            );
+            Some(problem)
+        }
         Err(report) => {
             eprint!("{}", report.render(Some(&path.display().to_string())));
             None

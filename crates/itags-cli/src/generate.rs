@@ -77,6 +77,7 @@ fn generator(args: &GenerateArgs) -> Result<(Generator, &'static str), String> {
         "is invalid (a bug)"
     };
     let generator = with_options(Generator::new(args.domain, robots, tasks, map), args)?;
+    generator.check()?;
     Ok((generator, cause))
 }
 

@@ -83,6 +83,9 @@ fn small(edit: impl Fn(&mut Value)) -> Problem {
         .0
 }
 
+/// A change to a problem's JSON.
+type Edit = Box<dyn Fn(&mut Value)>;
+
 fn each(v: &mut Value, list: &str, key: &str, value: f64) {
     for item in v[list].as_array_mut().unwrap() {
         item[key] = value.into();
@@ -92,7 +95,7 @@ fn each(v: &mut Value, list: &str, key: &str, value: f64) {
 #[test]
 fn numbers_at_the_edges_of_their_ranges_solve_and_verify() {
     let (lo, hi) = ranges::SPEED;
-    let variants: Vec<(&str, Box<dyn Fn(&mut Value)>)> = vec![
+    let variants: Vec<(&str, Edit)> = vec![
         (
             "slowest",
             Box::new(move |v| each(v, "species", "speed", lo)),
@@ -130,7 +133,7 @@ fn numbers_at_the_edges_of_their_ranges_solve_and_verify() {
 
 #[test]
 fn just_outside_the_ranges_is_an_error() {
-    let cases: Vec<(&str, Box<dyn Fn(&mut Value)>)> = vec![
+    let cases: Vec<(&str, Edit)> = vec![
         (
             "species[0].speed",
             Box::new(|v| v["species"][0]["speed"] = (ranges::SPEED.0 / 2.0).into()),

@@ -539,7 +539,7 @@ fn warnings_for_unused_traits_useless_robots_and_unknown_keys() {
         v["species"][1]["traits"] = json!({"lift": 2});
         v["tasks"][1]["requires"] = json!({"water": 1});
         v["tasks"][1]["from"] = json!([30, 70]);
-        v["tasks"][0]["requries"] = json!({});
+        v["tasks"][0]["colour"] = json!("red");
     });
     let (_, warnings) = parse(&v).unwrap();
     let text: Vec<String> = warnings.iter().map(|d| d.to_string()).collect();
@@ -559,10 +559,45 @@ fn warnings_for_unused_traits_useless_robots_and_unknown_keys() {
     );
     assert!(has("robots[2]", "robot \"d1\""), "{text:#?}");
     assert!(
-        has("tasks[0].requries", "unknown key \"requries\""),
+        has("tasks[0].colour", "unknown key \"colour\" is ignored"),
         "{text:#?}"
     );
     assert_eq!(warnings.len(), 4, "{text:#?}");
+}
+
+/// A key within two edits of a known one is a typo, and an error: ignored,
+/// it would silently change what the problem means.
+#[test]
+fn a_misspelt_key_is_an_error_naming_the_key_meant() {
+    for (edit, path, meant) in [
+        (("tasks", "requries"), "tasks[0].requries", "requires"),
+        (("tasks", "duraton"), "tasks[0].duraton", "duration"),
+        (("species", "sped"), "species[0].sped", "speed"),
+        (("robots", "At"), "robots[0].At", "at"),
+    ] {
+        let v = mutated(|v| v[edit.0][0][edit.1] = json!(1));
+        let report = parse(&v).unwrap_err();
+        let d = report
+            .errors()
+            .find(|d| d.path.to_string() == path)
+            .unwrap_or_else(|| panic!("{path}: {}", report.render(None)));
+        assert!(
+            d.message.contains(&format!("did you mean \"{meant}\"")),
+            "{path}: {}",
+            d.message
+        );
+    }
+    // Top level and solver options too.
+    let v = mutated(|v| v["precedense"] = json!([]));
+    assert!(parse(&v)
+        .unwrap_err()
+        .render(None)
+        .contains("did you mean \"precedence\""));
+    let v = mutated(|v| v["solver"] = json!({"alpah": 0.5}));
+    assert!(parse(&v)
+        .unwrap_err()
+        .render(None)
+        .contains("did you mean \"alpha\""));
 }
 
 #[test]

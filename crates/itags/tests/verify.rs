@@ -961,3 +961,18 @@ fn motion_paths_between_all_points_are_free() {
         }
     }
 }
+
+/// Another problem's solution gets one violation, that one, and nothing
+/// after it.
+#[test]
+fn another_problems_solution_stops_at_the_mismatch() {
+    let dir = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../examples");
+    let (small, _) = itags::Problem::load(&dir.join("small.json")).unwrap();
+    let (medium, _) = itags::Problem::load(&dir.join("medium.json")).unwrap();
+    let solution = itags::solve(&medium, itags::SolveOptions::default()).solution;
+    let v = itags::verify(&small, &solution);
+    assert_eq!(v.len(), 1, "{v:#?}");
+    assert!(v[0]
+        .message
+        .starts_with("the solution is for problem \"medium\", not \"small\""));
+}

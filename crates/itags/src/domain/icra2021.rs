@@ -38,6 +38,11 @@ pub use super::map_kind::{MapKind, RobocupMapFile};
 use super::sites::{layout, Layout, SiteKind};
 use crate::problem::file::{ProblemFile, SpeciesSpec, TaskSpec};
 
+/// The fewest robots with which every problem can be solved: the largest
+/// payload a task needs is 4.9, and the first two robots (aerial and
+/// ground, or two aerials when survivors are on roofs) carry 7.5 or 5.
+pub const MIN_ROBOTS: usize = 2;
+
 /// Sizes of a generated problem.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Icra2021 {

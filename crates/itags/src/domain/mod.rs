@@ -105,6 +105,25 @@ impl Generator {
         }
     }
 
+    /// Whether every problem this generator makes can be solved; why not,
+    /// naming the size to change.
+    ///
+    /// ```
+    /// use itags::domain::{Domain, Generator, MapKind};
+    /// let g = Generator::new(Domain::Icra2021, Some(1..=4), None, MapKind::Blocks);
+    /// assert!(g.check().unwrap_err().contains("at least 2 robots"));
+    /// ```
+    pub fn check(&self) -> Result<(), String> {
+        match self {
+            Generator::Icra2021(g) if *g.robots.start() < icra2021::MIN_ROBOTS => Err(format!(
+                "icra2021 needs at least {} robots: its tasks need up to 4.9 payload, and the first two robots carry 7.5 together (5 when survivors are on roofs); the team size starts at {}",
+                icra2021::MIN_ROBOTS,
+                g.robots.start()
+            )),
+            _ => Ok(()),
+        }
+    }
+
     /// The problem for `seed`.
     pub fn generate(&self, seed: u64) -> ProblemFile {
         match self {

@@ -10,6 +10,7 @@
 //! themselves live in the submodules, in the order [`validate`] runs them.
 
 mod items;
+mod keys;
 mod map;
 mod names;
 mod places;
@@ -24,7 +25,7 @@ use serde_json::Value;
 
 use self::names::Names;
 use self::precedence::{Order, Pair};
-use super::diagnostic::{Diagnostic, JsonPath, Report, Segment};
+use super::diagnostic::{Diagnostic, JsonPath, Report, Segment, Severity};
 use super::file::{Entries, ProblemFile, PROBLEM_FORMAT};
 use super::locate::locate;
 use super::ranges::{self, out_of_range};
@@ -57,17 +58,8 @@ pub(super) fn parse(text: &str, base: Option<&Path>) -> Result<Validated, Report
         serde_path_to_error::deserialize(serde_ignored::Deserializer::new(&mut de, &mut note))
             .map_err(|e| fail(json_error(error_path(e.path()), e.inner())))?;
 
-    let mut diagnostics: Vec<Diagnostic> = unknown_keys
-        .into_iter()
-        .map(|path| {
-            let key = match path.0.last() {
-                Some(Segment::Key(k)) => k.clone(),
-                _ => String::new(),
-            };
-            Diagnostic::warning(path, format!("unknown key \"{key}\" is ignored"))
-                .help("check the spelling against docs/format.md")
-        })
-        .collect();
+    let mut diagnostics: Vec<Diagnostic> =
+        unknown_keys.into_iter().map(keys::unknown_key).collect();
     let result = validate(&file, base);
     let (outcome, more) = match result {
         Ok((problem, warnings)) => (Some(problem), warnings),
@@ -82,9 +74,10 @@ pub(super) fn parse(text: &str, base: Option<&Path>) -> Result<Validated, Report
             d.location.map(|l| (l.line, l.column)),
         )
     });
+    let errors = diagnostics.iter().any(|d| d.severity == Severity::Error);
     match outcome {
-        Some(problem) => Ok((problem, diagnostics)),
-        None => Err(Report { diagnostics }),
+        Some(problem) if !errors => Ok((problem, diagnostics)),
+        _ => Err(Report { diagnostics }),
     }
 }
 

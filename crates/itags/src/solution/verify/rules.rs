@@ -83,11 +83,13 @@ impl<'a> Verifier<'a> {
             self.push(
                 Rule::Format,
                 format!(
-                    "the solution is for problem \"{}\", not \"{}\"",
+                    "the solution is for problem \"{}\", not \"{}\": nothing else is checked",
                     solution.problem,
                     problem.name()
                 ),
             );
+            // Another problem's solution: every other finding would be noise.
+            return;
         }
         if solution.status != crate::solution::Status::Solved {
             let reason = solution
