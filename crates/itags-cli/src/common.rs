@@ -21,7 +21,7 @@ pub const EXIT_INCOMPLETE: u8 = 4;
 
 /// Prints an error about the command's input and gives the exit status.
 pub fn fail(msg: String) -> ExitCode {
-    eprintln!("error: {msg}");
+    say!("error: {msg}");
     ExitCode::from(EXIT_INVALID)
 }
 
@@ -30,14 +30,14 @@ pub fn load(path: &std::path::Path) -> Option<Problem> {
     match Problem::load(path) {
         Ok((problem, warnings)) => {
             // Every command that reads a problem says what is suspicious.
-            eprint!(
+            say_raw!(
                 "{}",
                 itags::problem::render(&warnings, Some(&path.display().to_string()))
             );
             Some(problem)
         }
         Err(report) => {
-            eprint!("{}", report.render(Some(&path.display().to_string())));
+            say_raw!("{}", report.render(Some(&path.display().to_string())));
             None
         }
     }
@@ -49,7 +49,7 @@ pub fn write_output(text: &str, output: Option<&std::path::Path>) -> Result<(), 
             std::fs::write(path, text).map_err(|e| format!("cannot write {}: {e}", path.display()))
         }
         None => {
-            print!("{text}");
+            out_raw!("{text}");
             Ok(())
         }
     }
@@ -131,7 +131,7 @@ pub fn write_picture(
             let rasteriser = rasteriser.get_or_insert_with(|| {
                 let r = Rasteriser::new();
                 if !r.has_fonts() {
-                    eprintln!(
+                    say!(
                         "warning: no fonts found on this machine, so PNG pictures have no labels; install a TrueType font (e.g. Debian's fonts-dejavu-core)"
                     );
                 }

@@ -62,7 +62,7 @@ pub fn experiment(
         .flat_map(|i| configs.iter().map(move |c| (i, c)))
         .filter(|(i, c)| !done.contains(&(problems[*i].0.clone(), c.name.clone())))
         .collect();
-    eprintln!(
+    say!(
         "{} problems x {} configurations: {} runs to do, {} already in {}",
         problems.len(),
         configs.len(),
@@ -109,7 +109,7 @@ pub fn experiment(
             .collect()
     });
     bar.finish_and_clear();
-    eprintln!(
+    say!(
         "{total} runs done in {:.1} s",
         clock.elapsed().as_secs_f64()
     );
@@ -152,7 +152,7 @@ pub fn report(
         ));
     }
     let text = itags::experiment::report(&records, baseline);
-    print!("{text}");
+    out_raw!("{text}");
     if let Some(dir) = out {
         if let Err(e) = std::fs::create_dir_all(dir) {
             return fail(format!("cannot create {}: {e}", dir.display()));
@@ -171,7 +171,7 @@ pub fn report(
                 written.push(path);
             }
         }
-        eprintln!("wrote {} files to {}", written.len(), dir.display());
+        say!("wrote {} files to {}", written.len(), dir.display());
     }
     ExitCode::from(EXIT_OK)
 }

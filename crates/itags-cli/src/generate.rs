@@ -45,7 +45,7 @@ pub fn generate(args: &GenerateArgs) -> ExitCode {
             return fail(e);
         }
         if let Some(t) = target {
-            eprintln!("wrote {}", t.display());
+            say!("wrote {}", t.display());
         }
     }
     ExitCode::from(EXIT_OK)

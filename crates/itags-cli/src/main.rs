@@ -1,6 +1,40 @@
 //! The `itags` command: a thin shell over the library. Parse arguments, read
 //! files, call the library, print.
 
+/// `eprintln!` that cannot panic: a closed standard error (`2>&1 | head`)
+/// must not stop a run before it writes its output file.
+macro_rules! say {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stderr(), $($arg)*);
+    }};
+}
+
+/// `eprint!` that cannot panic (see [`say!`]).
+macro_rules! say_raw {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = write!(std::io::stderr(), $($arg)*);
+    }};
+}
+
+/// `println!` that cannot panic: output cut short by a closed pipe
+/// (`itags solve ... | head`) is the reader's choice, not a crash.
+macro_rules! out {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stdout(), $($arg)*);
+    }};
+}
+
+/// `print!` that cannot panic (see [`out!`]).
+macro_rules! out_raw {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = write!(std::io::stdout(), $($arg)*);
+    }};
+}
+
 mod common;
 mod experiment;
 mod generate;

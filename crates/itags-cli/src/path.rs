@@ -62,6 +62,6 @@ pub fn path(
             EXIT_INVALID
         }
     };
-    print!("{}", to_pretty_json(&out));
+    out_raw!("{}", to_pretty_json(&out));
     ExitCode::from(code)
 }

@@ -35,8 +35,8 @@ pub fn schedule(
     let solution = allocation_solution(&problem, &motion, &alloc, kind, seed);
     let solved = solution.status == Status::Solved;
     match &solution.reason {
-        Some(reason) => eprintln!("{}: {reason}", solution.status),
-        None => eprintln!("solved: makespan {:.3} s", solution.makespan.unwrap_or(0.0)),
+        Some(reason) => say!("{}: {reason}", solution.status),
+        None => say!("solved: makespan {:.3} s", solution.makespan.unwrap_or(0.0)),
     }
     if let Err(e) = write_output(&to_pretty_json(&solution), output) {
         return fail(e);

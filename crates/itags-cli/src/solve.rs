@@ -69,9 +69,9 @@ pub fn solve(args: &SolveArgs) -> ExitCode {
             } else {
                 String::new()
             };
-            eprintln!("solved: makespan {makespan:.3} s (lower bound {bound:.3} s{gap})");
+            say!("solved: makespan {makespan:.3} s (lower bound {bound:.3} s{gap})");
             if let Some(i) = &s.improvement {
-                eprintln!(
+                say!(
                     "  improved {} times from {:.3} s{}",
                     i.improvements,
                     i.first_makespan,
@@ -83,11 +83,11 @@ pub fn solve(args: &SolveArgs) -> ExitCode {
                 );
             }
             if let Some(why) = &s.stopped_by {
-                eprintln!("  stopped: {why}; this is the best found");
+                say!("  stopped: {why}; this is the best found");
             }
             if let Some(allocation) = &outcome.solution.allocation {
                 for (task, robots) in allocation {
-                    eprintln!(
+                    say!(
                         "  {task}: {}",
                         if robots.is_empty() {
                             "(no robot)".to_string()
@@ -98,14 +98,14 @@ pub fn solve(args: &SolveArgs) -> ExitCode {
                 }
             }
         }
-        status => eprintln!(
+        status => say!(
             "{}: {}",
             status.name(),
             outcome.reason.clone().unwrap_or_default()
         ),
     }
     if algorithm.is_baseline() {
-        eprintln!(
+        say!(
             "{:.3} s ({:.3} s motion), {} of {} tasks allocated, {} completed",
             s.seconds,
             s.motion_seconds,
@@ -114,7 +114,7 @@ pub fn solve(args: &SolveArgs) -> ExitCode {
             s.tasks_completed
         );
     } else {
-        eprintln!(
+        say!(
             "{:.3} s ({:.3} s scheduling, {:.3} s motion), {} nodes expanded, {} generated, {} pruned",
             s.seconds, s.scheduling_seconds, s.motion_seconds, s.expanded, s.generated, s.pruned_motion
         );

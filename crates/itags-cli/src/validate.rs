@@ -13,20 +13,20 @@ pub fn validate(files: &[PathBuf], quiet: bool) -> ExitCode {
         let name = path.display().to_string();
         match Problem::load(path) {
             Ok((problem, warnings)) => {
-                println!("{name}: ok: {}", problem.summary());
+                out!("{name}: ok: {}", problem.summary());
                 if !quiet {
-                    print!("{}", render(&warnings, Some(&name)));
+                    out_raw!("{}", render(&warnings, Some(&name)));
                 }
             }
             Err(report) => {
                 all_valid = false;
                 let errors: Vec<_> = report.errors().cloned().collect();
                 let warnings: Vec<_> = report.warnings().cloned().collect();
-                print!("{}", render(&errors, Some(&name)));
+                out_raw!("{}", render(&errors, Some(&name)));
                 if !quiet {
-                    print!("{}", render(&warnings, Some(&name)));
+                    out_raw!("{}", render(&warnings, Some(&name)));
                 }
-                println!(
+                out!(
                     "{name}: invalid: {} error{}, {} warning{}",
                     errors.len(),
                     if errors.len() == 1 { "" } else { "s" },

@@ -12,26 +12,26 @@ pub fn verify(problem: &std::path::Path, solution: &std::path::Path) -> ExitCode
     let text = match std::fs::read_to_string(solution) {
         Ok(t) => t,
         Err(e) => {
-            eprintln!("error: cannot read {name}: {e}");
+            say!("error: cannot read {name}: {e}");
             return ExitCode::from(EXIT_INVALID);
         }
     };
     let file: itags::solution::SolutionFile = match serde_json::from_str(&text) {
         Ok(f) => f,
         Err(e) => {
-            eprintln!("{name}: error: not an itags-solution/1 file: {e}");
+            say!("{name}: error: not an itags-solution/1 file: {e}");
             return ExitCode::from(EXIT_INVALID);
         }
     };
     let violations = itags::solution::verify(&p, &file);
     for v in &violations {
-        println!("{name}: {v}");
+        out!("{name}: {v}");
     }
     if violations.is_empty() {
-        println!("{name}: valid: makespan {}", file.makespan.unwrap_or(0.0));
+        out!("{name}: valid: makespan {}", file.makespan.unwrap_or(0.0));
         ExitCode::from(EXIT_OK)
     } else {
-        println!(
+        out!(
             "{name}: invalid: {} violation{}",
             violations.len(),
             if violations.len() == 1 { "" } else { "s" }
