@@ -190,6 +190,36 @@ fn unreachable_tasks_are_infeasible_before_any_search() {
     assert_eq!(outcome.solution.status, Status::Infeasible);
 }
 
+/// With straight lines a robot may reach a task only by way of another: the
+/// check before the search must see that detour, not call it infeasible.
+#[test]
+fn straight_lines_reach_a_task_by_way_of_another() {
+    // A wall at x 4..6, y -1..1 stands between the truck at (0, 0) and the
+    // fire at (10, 0); the survey at (5, 5) is in sight of both.
+    let p = parse(serde_json::json!({
+        "format": "itags-problem/1", "name": "detour", "traits": ["water"],
+        "map": {"bounds": {"min": [-2, -3], "max": [12, 8]}, "obstacles": [
+            {"name": "wall", "polygon": [[4, -1], [6, -1], [6, 1], [4, 1]], "blocks": ["ground"]}
+        ]},
+        "species": [{"name": "truck", "traits": {"water": 10}, "speed": 1, "radius": 0, "space": "ground"}],
+        "robots": [{"name": "t1", "species": "truck", "at": [0, 0]}],
+        "tasks": [
+            {"name": "survey", "requires": {"water": 1}, "duration": 1, "from": [5, 5]},
+            {"name": "fire", "requires": {"water": 5}, "duration": 10, "from": [10, 0]}
+        ]
+    }));
+    let straight = SolveOptions {
+        planner: PlannerKind::Straight,
+        ..SolveOptions::default()
+    };
+    let outcome = Solver::new(&p, straight).solve();
+    assert_eq!(outcome.status, Status::Solved, "{:?}", outcome.reason);
+    assert!(verify(&p, &outcome.solution).is_empty());
+    // Survey first: sqrt(50) there, 1 s, sqrt(50) on to the fire, 10 s.
+    let expected = 2.0 * 50f64.sqrt() + 11.0;
+    assert!((outcome.solution.makespan.unwrap() - expected).abs() < 1e-9);
+}
+
 #[test]
 fn limits_end_the_run_with_a_status() {
     let params = RandomProblem {

@@ -9,9 +9,10 @@
 //! when a lower bound on every completion cannot beat the incumbent.
 //!
 //! What keeps it small, each sound when a robot's travel times obey the
-//! triangle inequality (true of shortest paths: the visibility and
-//! straight planners; lazy PRM's roadmap paths need not, so with it the
-//! answer is not claimed optimal):
+//! triangle inequality (true of shortest paths: the visibility planner,
+//! and straight lines on an open map; lazy PRM's roadmap paths need not,
+//! nor straight lines among obstacles, so with them the answer is not
+//! claimed optimal):
 //! - only minimal coalitions (no member can leave with the task still met):
 //!   under a fixed order, one more member only adds constraints;
 //! - of two tasks appended one after the other that share no robot,
@@ -375,7 +376,7 @@ pub(super) fn run(
     };
     let finished = !bb.stopped;
     stats.exact = Some(ExactStats {
-        proven_optimal: finished && options.planner != PlannerKind::LazyPrm,
+        proven_optimal: finished && shortest_paths(problem, options.planner),
         itags_makespan,
         exact_nodes: bb.nodes,
     });
@@ -446,6 +447,19 @@ fn branch_and_bound<'a>(
     };
     bb.search(&mut prefix);
     bb
+}
+
+/// Whether the planner's travel times are shortest paths, which obey the
+/// triangle inequality the pruning relies on: the visibility graph's, and
+/// straight lines on an open map. Not lazy PRM's roadmap paths, nor
+/// straight lines among obstacles, where a robot may reach a place only by
+/// way of another task.
+fn shortest_paths(problem: &Problem, planner: PlannerKind) -> bool {
+    match planner {
+        PlannerKind::Visibility => true,
+        PlannerKind::Straight => matches!(problem.map(), crate::problem::Map::Open),
+        PlannerKind::LazyPrm => false,
+    }
 }
 
 /// The allocation of `order` (tasks with coalitions) and its schedule,

@@ -19,6 +19,7 @@ mod exact;
 pub mod heuristics;
 mod improve;
 mod nodes;
+mod reach;
 mod search;
 
 use std::time::{Duration, Instant};

@@ -11,51 +11,15 @@ use super::children::{children, schedule_children, timed, Expansion, Makespan};
 use super::heuristics::{apr_of, nsq, tetaq};
 use super::improve::improve;
 use super::nodes::{member_hash, Expanded, Node, Origin, Seen, NODE_BYTES, SEEN_BYTES};
+use super::reach::reachability;
 use super::{Evaluate, ImproveStats, Progress, SearchOptions, SearchOutcome, SearchStats};
 use crate::bytes::{bytes_text, resident_bytes};
 use crate::motion::Motion;
-use crate::problem::traits::{
-    brought, task_mismatch, task_mismatch_with, total_required, trait_mismatch, unmet,
-};
+use crate::problem::traits::{task_mismatch, task_mismatch_with, total_required, trait_mismatch};
 use crate::problem::{Algorithm, Allocation, PlannerKind, Problem, RobotId, TaskId};
 use crate::schedule::solution::{solution_file, unsolved_file};
 use crate::schedule::{lower_bound, Schedule, Scheduler};
 use crate::solution::Status;
-
-/// Whether the robots that can reach each task could meet it at all; the
-/// first task that no allocation can satisfy, in words.
-fn reachability(problem: &Problem, motion: &Motion) -> Option<String> {
-    let y = problem.desired_traits();
-    for (t, task) in problem.tasks().iter().enumerate() {
-        if task.is_milestone() {
-            continue;
-        }
-        let able: Vec<RobotId> = (0..problem.robots().len())
-            .filter(|&r| {
-                let robot = &problem.robots()[r];
-                motion
-                    .length(robot.species, robot.at.point, task.from.point)
-                    .is_ok()
-                    && motion
-                        .length(robot.species, task.from.point, task.to.point)
-                        .is_ok()
-            })
-            .map(RobotId::from)
-            .collect();
-        for (u, name) in problem.traits().iter().enumerate() {
-            // + 0.0: an empty f64 sum is -0, which prints as "-0".
-            let have = brought(problem, able.iter().copied(), u) + 0.0;
-            if unmet(y.get(t, u), have) > 0.0 {
-                return Some(format!(
-                    "task \"{}\" needs {name} {}, but the robots that can reach it have only {have}",
-                    task.name,
-                    y.get(t, u)
-                ));
-            }
-        }
-    }
-    None
-}
 
 pub(super) fn run(
     problem: &Problem,
@@ -132,7 +96,10 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
 
     fn search(&mut self) -> Ending {
         let (problem, motion) = (self.problem, self.motion);
-        if let Some(reason) = timed(&mut self.scheduling, || reachability(problem, motion)) {
+        let detours = self.options.planner == PlannerKind::Straight;
+        if let Some(reason) = timed(&mut self.scheduling, || {
+            reachability(problem, motion, detours)
+        }) {
             return (Status::Infeasible, Some(reason), None);
         }
         if let Err(e) = self.push_root() {

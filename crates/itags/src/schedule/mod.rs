@@ -91,6 +91,10 @@ pub enum ScheduleError {
         /// Why the motion layer has no path.
         error: MotionError,
     },
+    /// Times grew past what a float holds (validation's number ranges
+    /// keep this from happening to a validated problem).
+    #[error("the schedule's times are not finite: some duration or travel time is too large")]
+    NotFinite,
 }
 
 /// A schedule: the task order that settles the disjunctions, and the

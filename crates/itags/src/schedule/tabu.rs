@@ -203,6 +203,7 @@ pub(super) fn child(
             moves.extend(move_after(v, order, pos, t, last).map(Some));
         }
         let mut best: Option<(f64, Option<Move>)> = None;
+        let mut error = None;
         for mv in moves {
             let limit = best.map_or(f64::INFINITY, |b| b.0);
             if let Some(m) = mv {
@@ -212,12 +213,23 @@ pub(super) fn child(
             if let Some(m) = mv {
                 m.undo(order);
             }
-            if kept? {
-                std::mem::swap(&mut sc.trial, &mut sc.chosen);
-                best = Some((sc.chosen.makespan, mv));
+            // An insertion a robot cannot travel is skipped; the child has
+            // no schedule only when no insertion has one.
+            match kept {
+                Ok(true) => {
+                    std::mem::swap(&mut sc.trial, &mut sc.chosen);
+                    best = Some((sc.chosen.makespan, mv));
+                }
+                Ok(false) => {}
+                Err(e) => {
+                    error.get_or_insert(e);
+                }
             }
         }
-        let (makespan, mv) = best.expect("the parent's order is a candidate");
+        let Some((makespan, mv)) = best else {
+            // No error and no schedule: the times were not finite.
+            return Err(error.unwrap_or(ScheduleError::NotFinite));
+        };
         if let Some(m) = mv {
             m.apply(order);
         }
@@ -287,7 +299,9 @@ fn search(v: &impl View, sc: &mut Scratch, iterations: usize) -> Result<Schedule
                 mv.apply(current);
                 let kept = forward_within(v, current, limit, trial);
                 mv.undo(current);
-                if kept? {
+                // A move a robot cannot make (possible with planners that
+                // find no detours) is no move; the current order is fine.
+                if kept.unwrap_or(false) {
                     std::mem::swap(trial, chosen_pass);
                     chosen = Some((chosen_pass.makespan, mv, (a, t)));
                 }
