@@ -4,6 +4,8 @@
 //! use itags::solve::{bytes_text, parse_bytes};
 //! assert_eq!(parse_bytes("2GiB"), Ok(2 << 30));
 //! assert_eq!(parse_bytes("1.5 MB"), Ok(1_500_000));
+//! assert_eq!(parse_bytes("18446744073709551615"), Ok(u64::MAX));
+//! assert!(parse_bytes("0").is_err() && parse_bytes("16777216TiB").is_err());
 //! assert_eq!(bytes_text(3 << 20), "3.0 MiB");
 //! ```
 
@@ -17,7 +19,7 @@ pub enum ByteSizeError {
     #[error("{0:?} is not a size: write a number and a unit, e.g. 4GiB")]
     Number(String),
     /// The size is below one byte or beyond 2^64.
-    #[error("{0:?}: the size must be at least one byte")]
+    #[error("{0:?}: the size must be at least one byte and at most 2^64 - 1 bytes (16 EiB)")]
     Range(String),
 }
 
@@ -65,12 +67,18 @@ pub fn parse_bytes(text: &str) -> Result<u64, ByteSizeError> {
         "tib" => 1 << 40,
         _ => return Err(ByteSizeError::Unit(text.to_string(), unit.to_string())),
     };
+    let range = || ByteSizeError::Range(text.to_string());
+    // Whole numbers exactly (a float would round 2^64 - 1 up past u64).
+    if let Ok(whole) = number.parse::<u64>() {
+        let bytes = whole.checked_mul(factor).ok_or_else(range)?;
+        return if bytes >= 1 { Ok(bytes) } else { Err(range()) };
+    }
     let value: f64 = number
         .parse()
         .map_err(|_| ByteSizeError::Number(text.to_string()))?;
-    let bytes = value * factor as f64;
+    let bytes = (value * factor as f64).round();
     if !(bytes >= 1.0 && bytes < u64::MAX as f64) {
-        return Err(ByteSizeError::Range(text.to_string()));
+        return Err(range());
     }
-    Ok(bytes.round() as u64)
+    Ok(bytes as u64)
 }

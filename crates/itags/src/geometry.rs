@@ -366,9 +366,17 @@ pub fn segment_meets_rect(a: Point, b: Point, r: &Rect) -> bool {
     true
 }
 
-/// Length of a polyline.
+/// Length of a polyline: 0 (not -0) for one point or none.
+///
+/// ```
+/// use itags::geometry::{polyline_length, Point};
+/// let p = |x, y| Point { x, y };
+/// assert_eq!(polyline_length(&[p(0.0, 0.0), p(3.0, 4.0), p(3.0, 5.0)]), 6.0);
+/// assert!(polyline_length(&[p(1.0, 1.0)]).is_sign_positive());
+/// ```
 pub fn polyline_length(points: &[Point]) -> f64 {
-    points.windows(2).map(|w| w[0].distance(w[1])).sum()
+    // + 0.0: an empty f64 sum is -0, which prints as "-0".
+    points.windows(2).map(|w| w[0].distance(w[1])).sum::<f64>() + 0.0
 }
 
 #[cfg(test)]
