@@ -57,6 +57,29 @@ pub(super) struct Expansion<'e, 'a> {
     pub(super) alloc: &'e Allocation,
     pub(super) schedule: Option<&'e Schedule>,
     pub(super) candidates: &'e [(TaskId, RobotId)],
+    /// When the run's time is up: scheduling stops there (an expansion of
+    /// 400 x 400 children must not run far past the limit).
+    pub(super) deadline: Option<Instant>,
+}
+
+/// Children scheduled at once, between two looks at the clock.
+const CLOCK_BATCH: usize = 2048;
+
+/// `f` of every index in `items`, in parallel and in order; None when
+/// `deadline` passes first.
+fn batched(
+    items: &[usize],
+    deadline: Option<Instant>,
+    f: impl Fn(usize) -> Makespan + Sync,
+) -> Option<Vec<Makespan>> {
+    let mut out = Vec::with_capacity(items.len());
+    for batch in items.chunks(CLOCK_BATCH) {
+        if deadline.is_some_and(|d| Instant::now() >= d) {
+            return None;
+        }
+        out.par_extend(batch.par_iter().map(|&i| f(i)));
+    }
+    Some(out)
 }
 
 /// The parent's improved schedule and each child's makespan (ITAGS), in
@@ -64,40 +87,39 @@ pub(super) struct Expansion<'e, 'a> {
 /// of threads, and the seconds go to `scheduling`. With [`Evaluate::Best`]
 /// only the best children by `key(i, estimate)` (ties: the first) and those
 /// the estimate cannot bound are scheduled. No schedule and all unscheduled
-/// for ITAGS_S, or when the parent cannot be prepared.
+/// for ITAGS_S, or when the parent cannot be prepared. None when the
+/// deadline passed before every child was scheduled.
 pub(super) fn schedule_children(
     e: &Expansion,
     scheduling: &mut f64,
     key: impl Fn(usize, f64) -> f64,
-) -> (Option<Schedule>, Vec<Makespan>) {
+) -> Option<(Option<Schedule>, Vec<Makespan>)> {
     let none = || vec![Makespan::Scheduled(None); e.candidates.len()];
     let Some(parent) = e.schedule else {
-        return (None, none());
+        return Some((None, none()));
     };
     timed(scheduling, || {
         let Ok(prepared) = e.scheduler.prepare(e.alloc) else {
-            return (Some(parent.clone()), none());
+            return Some((Some(parent.clone()), none()));
         };
         let parent = prepared
             .improve(parent, e.iterations)
             .unwrap_or_else(|_| parent.clone());
-        let schedule = |&(t, r): &(TaskId, RobotId)| {
+        let schedule = |i: usize| {
+            let (t, r) = e.candidates[i];
             Makespan::Scheduled(prepared.child(&parent, r, t, 0).ok().map(|s| s.makespan))
         };
+        let every: Vec<usize> = (0..e.candidates.len()).collect();
         let k = match e.evaluate {
             Evaluate::Best(k) if k < e.candidates.len() => k,
             _ => {
-                return (
-                    Some(parent.clone()),
-                    e.candidates.par_iter().map(schedule).collect(),
-                )
+                let all = batched(&every, e.deadline, schedule)?;
+                return Some((Some(parent.clone()), all));
             }
         };
         let Ok(estimator) = prepared.estimator(&parent) else {
-            return (
-                Some(parent.clone()),
-                e.candidates.par_iter().map(schedule).collect(),
-            );
+            let all = batched(&every, e.deadline, schedule)?;
+            return Some((Some(parent.clone()), all));
         };
         let mut out: Vec<Makespan> = e
             .candidates
@@ -120,14 +142,11 @@ pub(super) fn schedule_children(
         // Those the estimate could not bound may still have a schedule.
         now.extend((0..out.len()).filter(|&i| out[i] == Makespan::Scheduled(None)));
         now.sort_unstable();
-        let scheduled: Vec<Makespan> = now
-            .par_iter()
-            .map(|&i| schedule(&e.candidates[i]))
-            .collect();
+        let scheduled = batched(&now, e.deadline, schedule)?;
         for (i, m) in now.into_iter().zip(scheduled) {
             out[i] = m;
         }
         drop(estimator);
-        (Some(parent), out)
+        Some((Some(parent), out))
     })
 }

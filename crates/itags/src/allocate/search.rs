@@ -125,7 +125,10 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
                     None => continue,
                 }
             }
-            self.expand(alloc, schedule, hash);
+            if !self.expand(alloc, schedule, hash) {
+                let why = self.limit_before_expanding();
+                return (Status::Limit, why, None);
+            }
             if let Some(why) = self.limit_after_expanding() {
                 return (Status::Limit, Some(why), None);
             }
@@ -289,7 +292,9 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
                 }
                 continue;
             }
-            self.expand(alloc, schedule, hash);
+            if !self.expand(alloc, schedule, hash) {
+                break self.limit_before_expanding();
+            }
             if let Some(why) = self.limit_after_expanding() {
                 break Some(why);
             }
@@ -443,7 +448,9 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
 
     /// Generates the node's new children, schedules them (ITAGS) and puts
     /// the feasible ones in the open list.
-    fn expand(&mut self, alloc: Allocation, schedule: Option<Schedule>, hash: u64) {
+    /// False when the time limit came before its children were scheduled
+    /// (the run then ends at the limit).
+    fn expand(&mut self, alloc: Allocation, schedule: Option<Schedule>, hash: u64) -> bool {
         self.stats.expanded += 1;
         let index = self.expanded.len() as u32;
         // In the arena first, so that its children's origins resolve; the
@@ -489,7 +496,11 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
             .collect();
         let key = |i: usize, makespan: f64| self.key(mismatches[i], makespan);
         let mut scheduling = 0.0;
-        let (improved, makespans) = schedule_children(
+        let deadline = self
+            .options
+            .time_limit
+            .and_then(|t| self.clock.checked_add(t));
+        let scheduled = schedule_children(
             &Expansion {
                 scheduler: &self.scheduler,
                 iterations: self.options.expand_iterations,
@@ -497,11 +508,15 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
                 alloc,
                 schedule: schedule.as_ref(),
                 candidates: &candidates,
+                deadline,
             },
             &mut scheduling,
             key,
         );
         self.scheduling += scheduling;
+        let Some((improved, makespans)) = scheduled else {
+            return false;
+        };
         for ((&(t, r), makespan), mismatch) in candidates.iter().zip(makespans).zip(mismatches) {
             self.push_child(index, t, r, mismatch, makespan);
         }
@@ -510,6 +525,7 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
         self.memory += entry.bytes();
         self.stats.open_peak = self.stats.open_peak.max(self.open.len() as u64);
         self.stats.memory_peak = self.stats.memory_peak.max(self.memory);
+        true
     }
 
     /// A child into the open list, keyed by TETAQ (ITAGS) or APR (ITAGS_S);

@@ -443,9 +443,10 @@ fn assemble(file: &ProblemFile, parts: Parts) -> Problem {
     }
     let pairs = |v: Vec<Pair>| -> Vec<(TaskId, TaskId)> {
         let mut out: Vec<(TaskId, TaskId)> = Vec::new();
+        let mut seen = std::collections::HashSet::new();
         for (a, b) in v {
             let pair = (TaskId::from(a.unwrap()), TaskId::from(b.unwrap()));
-            if !out.contains(&pair) {
+            if seen.insert(pair) {
                 out.push(pair);
             }
         }

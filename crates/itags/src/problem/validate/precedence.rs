@@ -43,6 +43,9 @@ fn task_pairs(c: &mut Checker, tasks: &Names, key: &'static str) -> Vec<Pair> {
         &c.file.mutex
     };
     let mut out: Vec<Pair> = Vec::new();
+    // Resolved pairs so far (a mutex pair both ways round), for duplicates
+    // in constant time: all-pairs precedence on 400 tasks is 80,000 pairs.
+    let mut seen = std::collections::HashSet::new();
     for (k, (a, b)) in list.iter().enumerate() {
         let path = root().key(key).index(k);
         let item = format!("{key} [\"{a}\", \"{b}\"]");
@@ -62,11 +65,14 @@ fn task_pairs(c: &mut Checker, tasks: &Names, key: &'static str) -> Vec<Pair> {
             out.push((None, None));
             continue;
         }
-        let duplicate = ia.is_some()
-            && ib.is_some()
-            && out
-                .iter()
-                .any(|&(x, y)| (x, y) == (ia, ib) || (key == "mutex" && (y, x) == (ia, ib)));
+        let duplicate = match (ia, ib) {
+            (Some(x), Some(y)) => {
+                let known = seen.contains(&(x, y)) || (key == "mutex" && seen.contains(&(y, x)));
+                seen.insert((x, y));
+                known
+            }
+            _ => false,
+        };
         if duplicate {
             c.diags.push(
                 Diagnostic::warning(

@@ -159,6 +159,17 @@ fn capacity(c: &mut Checker, team: &Team, ti: usize, t: &Task, points_ok: bool) 
     let file = c.file;
     let path = root().key("tasks").index(ti);
     let item = item_name("task", &t.name);
+    // Which species can stand at both ends: once per species, not per
+    // robot and trait (400 robots x 400 tasks took seconds).
+    let stands: Vec<bool> = team
+        .species
+        .iter()
+        .map(|s| {
+            s.as_ref().is_some_and(|s| {
+                team.stand(c, s, t.from.point).is_ok() && team.stand(c, s, t.to.point).is_ok()
+            })
+        })
+        .collect();
     for u in 0..file.traits.len() {
         let need = t.requires[u];
         if need <= 0.0 {
@@ -212,9 +223,7 @@ fn capacity(c: &mut Checker, team: &Team, ti: usize, t: &Task, points_ok: bool) 
         let reachable: f64 = team
             .members
             .iter()
-            .filter(|(_, _, s)| {
-                team.stand(c, s, t.from.point).is_ok() && team.stand(c, s, t.to.point).is_ok()
-            })
+            .filter(|(_, r, _)| stands[r.species.index()])
             .map(|(_, _, s)| s.traits[u])
             .sum();
         if unmet(need, reachable) > 0.0 {
