@@ -79,10 +79,18 @@ impl Rasteriser {
         let tree =
             usvg::Tree::from_str(svg, &self.options).map_err(|e| PngError::Svg(e.to_string()))?;
         let size = tree.size();
-        let (width, height) = (
-            (size.width() * scale).ceil() as u32,
-            (size.height() * scale).ceil() as u32,
+        let (w, h) = (
+            f64::from((size.width() * scale).ceil()),
+            f64::from((size.height() * scale).ceil()),
         );
+        if w * h > MAX_PIXELS as f64 {
+            return Err(PngError::TooLarge {
+                width: w as u64,
+                height: h as u64,
+                scale,
+            });
+        }
+        let (width, height) = (w as u32, h as u32);
         let mut pixmap =
             tiny_skia::Pixmap::new(width, height).ok_or(PngError::Size(width, height))?;
         resvg::render(
@@ -102,6 +110,10 @@ impl Rasteriser {
     }
 }
 
+/// The most pixels a picture may have (1 GiB of RGBA), so that a large
+/// `--scale` is an error and not an allocation failure that aborts.
+pub const MAX_PIXELS: u64 = 1 << 28;
+
 /// Why an SVG could not be rasterised.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum PngError {
@@ -114,6 +126,16 @@ pub enum PngError {
     /// The picture would be empty or too large.
     #[error("cannot make a {0} x {1} picture")]
     Size(u32, u32),
+    /// The picture would have more than [`MAX_PIXELS`] pixels.
+    #[error("a {width} x {height} picture (scale {scale}) is more than {MAX_PIXELS} pixels; lower --scale, or draw an SVG")]
+    TooLarge {
+        /// Pixels across.
+        width: u64,
+        /// Pixels down.
+        height: u64,
+        /// The scale asked for.
+        scale: f32,
+    },
     /// The PNG encoder failed.
     #[error("cannot encode the PNG: {0}")]
     Encode(String),
@@ -175,5 +197,17 @@ mod tests {
             0.0
         )
         .is_err());
+        // 840 x 640 units at scale 100: 84000 x 64000 pixels, refused
+        // before anything is allocated.
+        let big = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"840\" height=\"640\"/>";
+        assert_eq!(
+            png(big, 100.0),
+            Err(PngError::TooLarge {
+                width: 84000,
+                height: 64000,
+                scale: 100.0
+            })
+        );
+        assert!(png(big, 1.0).is_ok());
     }
 }
