@@ -349,8 +349,23 @@ impl<'a> SpaceCheck<'a> {
             let (g, bx) = near.regions[j];
             in_box(bx, q) && ring_contains_or_touches(&g.polygon, q)
         };
-        for i in 0..=n {
-            let s = lerp(a, b, i as f64 / n as f64);
+        // Samples `step` apart, except where the path is deep inside one
+        // region: a point at distance d from its region's boundary has every
+        // probe of every point within d - probe of it inside that region, so
+        // the samples jump there (on a large map most of a path is so).
+        let mut at = 0.0;
+        loop {
+            let s = if len > 0.0 { lerp(a, b, at / len) } else { a };
+            let depth = (0..near.regions.len())
+                .find(|&j| on(j, s))
+                .map(|j| boundary_distance(&near.regions[j].0.polygon, s));
+            if let Some(d) = depth.filter(|&d| d - probe > step) {
+                if at >= len {
+                    break;
+                }
+                at = (at + d - probe).min(len);
+                continue;
+            }
             for (k, off) in offsets.iter().enumerate() {
                 let q = Point::new(s.x + off.x, s.y + off.y);
                 if let Some(j) = last[k] {
@@ -371,9 +386,20 @@ impl<'a> SpaceCheck<'a> {
                     }
                 }
             }
+            if at >= len {
+                break;
+            }
+            at = (at + len / n as f64).min(len);
         }
         None
     }
+}
+
+/// The distance from `p` to the nearest edge of `ring`.
+fn boundary_distance(ring: &[Point], p: Point) -> f64 {
+    crate::geometry::ring_edges(ring)
+        .map(|(a, b)| crate::geometry::point_segment_distance(p, a, b))
+        .fold(f64::INFINITY, f64::min)
 }
 
 /// Whether `p` lies in the box (edges included, with a little slack).
