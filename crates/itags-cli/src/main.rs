@@ -151,13 +151,13 @@ enum Command {
         #[arg(long, default_value = "60", value_parser = common::positive_seconds)]
         time_limit: f64,
         /// Open-list limit of each run, nodes.
-        #[arg(long, default_value_t = 2_000_000)]
+        #[arg(long, default_value_t = 2_000_000, value_parser = clap::value_parser!(u64).range(1..))]
         open_limit: u64,
         /// Memory limit of each run (what its search holds), e.g. 2GiB.
         #[arg(long, default_value = "2GiB", value_parser = itags::solve::parse_bytes)]
         memory_limit: u64,
         /// Runs at a time (each run also schedules in parallel).
-        #[arg(long, default_value_t = 1)]
+        #[arg(long, default_value_t = 1, value_parser = at_least_one)]
         jobs: usize,
         /// Seed of every run.
         #[arg(long, default_value_t = 0)]
@@ -211,7 +211,7 @@ pub struct SolveArgs {
     /// The problem file.
     problem: PathBuf,
     /// Weight of NSQ in TETAQ = (1 - alpha) APR + alpha NSQ, in [0, 1].
-    #[arg(long)]
+    #[arg(long, value_parser = share)]
     alpha: Option<f64>,
     /// itags (interleaved), sequential (ITAGS_S), exact (a proven optimum
     /// for small problems), or a baseline: cfla, cfla2, ccf.
@@ -224,7 +224,7 @@ pub struct SolveArgs {
     #[arg(long, value_parser = common::positive_seconds)]
     time_limit: Option<f64>,
     /// Limit on expanded search nodes.
-    #[arg(long)]
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
     node_limit: Option<u64>,
     /// Seconds per time step of the baselines (cfla, cfla2, ccf).
     #[arg(long, default_value = "1", value_parser = common::positive_seconds)]
@@ -256,7 +256,7 @@ pub struct GenerateArgs {
     /// The domain: icra2021, emergency or mrta.
     domain: itags::domain::Domain,
     /// How many problems.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
     count: u64,
     /// Seed of the first problem; the others take the next seeds.
     #[arg(long, default_value_t = 0)]
@@ -298,6 +298,14 @@ pub struct GenerateArgs {
     /// single problem without it.
     #[arg(long)]
     out: Option<PathBuf>,
+}
+
+/// A whole number, at least 1 (a clap value parser).
+fn at_least_one(text: &str) -> Result<usize, String> {
+    match text.parse::<usize>() {
+        Ok(n) if n >= 1 => Ok(n),
+        _ => Err(format!("{text:?} is not a whole number of at least 1")),
+    }
 }
 
 /// A number in [0, 1] (a clap value parser).

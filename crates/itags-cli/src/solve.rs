@@ -15,9 +15,6 @@ pub fn solve(args: &SolveArgs) -> ExitCode {
     };
     let mut options = SolveOptions::from_problem(&problem);
     if let Some(a) = args.alpha {
-        if !(0.0..=1.0).contains(&a) {
-            return fail(format!("--alpha {a} is outside [0, 1]"));
-        }
         options.alpha = a;
     }
     options.algorithm = args.algorithm.unwrap_or(options.algorithm);

@@ -420,8 +420,30 @@ fn solve_prints_a_verified_solution_and_documented_exit_codes() {
         ])
         .output()
         .unwrap();
-    assert_eq!(out.status.code(), Some(1));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("--alpha 2 is outside [0, 1]"));
+    // A usage error, like every bad flag value: status 2.
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("\"2\" is not a share between 0 and 1"));
+    for (flag, value) in [
+        ("--node-limit", "0"),
+        ("--time-limit", "0"),
+        ("--time-limit", "1e20"),
+        ("--memory-limit", "0"),
+    ] {
+        let out = itags()
+            .args([
+                "solve",
+                examples().join("tiny.json").to_str().unwrap(),
+                flag,
+                value,
+            ])
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(2), "{flag} {value}");
+        assert!(
+            String::from_utf8_lossy(&out.stderr).contains(flag),
+            "{flag} {value}"
+        );
+    }
     std::fs::remove_dir_all(&dir).ok();
 }
 
