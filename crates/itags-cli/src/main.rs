@@ -194,6 +194,10 @@ enum Command {
         /// Pixels per SVG unit of a PNG (the SVG is 840 units wide).
         #[arg(long, default_value_t = 2.0)]
         scale: f32,
+        /// Draw the solution even when `itags verify` rejects it (to see
+        /// what is wrong with it).
+        #[arg(long)]
+        force: bool,
     },
     /// Check a solution against its problem, with code of its own: every
     /// rule of a schedule, the paths against the map, traits, the makespan.
@@ -341,7 +345,8 @@ fn main() -> ExitCode {
             solution,
             output,
             scale,
-        } => render::render_picture(&problem, solution.as_deref(), &output, scale),
+            force,
+        } => render::render_picture(&problem, solution.as_deref(), &output, scale, force),
         Command::Report {
             results,
             baseline,

@@ -9,6 +9,7 @@ pub fn render_picture(
     solution: Option<&std::path::Path>,
     output: &std::path::Path,
     scale: f32,
+    force: bool,
 ) -> ExitCode {
     if picture_kind(output).is_none() {
         return fail(format!(
@@ -19,6 +20,7 @@ pub fn render_picture(
     let Some(p) = load(problem) else {
         return ExitCode::from(EXIT_INVALID);
     };
+    let solution_path = solution;
     let solution = match solution {
         None => None,
         Some(path) => match std::fs::read_to_string(path)
@@ -30,6 +32,25 @@ pub fn render_picture(
             Err(e) => return fail(format!("{}: {e}", path.display())),
         },
     };
+    // A picture of a wrong solution (another problem's, paths through
+    // buildings) would look like an answer: refuse it unless asked.
+    if let (Some(s), Some(path)) = (&solution, solution_path) {
+        let violations = itags::verify(&p, s);
+        if !violations.is_empty() && s.status == itags::Status::Solved {
+            let first = &violations[0];
+            if !force {
+                return fail(format!(
+                    "{}: the solution fails verification ({} violations; the first: {first}); run itags verify to see them, or add --force to draw it anyway",
+                    path.display(),
+                    violations.len()
+                ));
+            }
+            say!(
+                "warning: {}: drawing a solution that fails verification ({first})",
+                path.display()
+            );
+        }
+    }
     match write_picture(
         &itags::render::svg(&p, solution.as_ref()),
         output,

@@ -410,6 +410,29 @@ fn solve_prints_a_verified_solution_and_documented_exit_codes() {
         .unwrap();
     assert_eq!(out.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&out.stderr).contains("name the picture .svg or .png"));
+    // Another problem's solution is refused, and drawn with --force.
+    let render_small = |force: bool| {
+        let mut c = itags();
+        c.arg("render")
+            .arg(examples().join("small.json"))
+            .arg(&solution)
+            .arg("-o")
+            .arg(dir.join("wrong.svg"));
+        if force {
+            c.arg("--force");
+        }
+        c.output().unwrap()
+    };
+    let out = render_small(false);
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("fails verification") && err.contains("--force"),
+        "{err}"
+    );
+    let out = render_small(true);
+    assert!(out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("warning"));
     // Bad flags are named.
     let out = itags()
         .args([
