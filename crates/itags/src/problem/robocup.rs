@@ -192,7 +192,48 @@ pub fn load(path: &Path, scale: f64) -> Result<RobocupMap, RobocupError> {
     parse(&gml, scenario.as_deref(), scale).map_err(|e| e.relabel(path, &scenario_path))
 }
 
+/// Elements nested deeper than this are refused before parsing: the XML
+/// parser recurses per level and would overflow the stack (a map nests a
+/// dozen levels).
+const MAX_XML_DEPTH: usize = 1000;
+
+/// The line of the first element nested deeper than `max`, if any. Counts
+/// tags only (comments, declarations and self-closing tags do not nest).
+fn too_deep(text: &str, max: usize) -> Option<u32> {
+    let (mut depth, mut line) = (0usize, 1u32);
+    let bytes = text.as_bytes();
+    let mut i = 0;
+    while i < bytes.len() {
+        match bytes[i] {
+            b'\n' => line += 1,
+            b'<' => match bytes.get(i + 1) {
+                Some(b'/') => depth = depth.saturating_sub(1),
+                Some(b'?' | b'!') => {}
+                _ => {
+                    let end = text[i..].find('>').map_or(bytes.len(), |e| i + e);
+                    if !text[i..end].ends_with('/') {
+                        depth += 1;
+                        if depth > max {
+                            return Some(line);
+                        }
+                    }
+                }
+            },
+            _ => {}
+        }
+        i += 1;
+    }
+    None
+}
+
 fn read_xml<'t>(text: &'t str, file: &str) -> Result<Document<'t>, RobocupError> {
+    if let Some(line) = too_deep(text, MAX_XML_DEPTH) {
+        return Err(RobocupError::Xml {
+            file: file.to_string(),
+            line,
+            message: format!("elements are nested more than {MAX_XML_DEPTH} deep"),
+        });
+    }
     Document::parse(text).map_err(|e| RobocupError::Xml {
         file: file.to_string(),
         line: e.pos().row,
@@ -682,4 +723,28 @@ fn ray_chord_midpoint(ring: &[Point], origin: Point, dir: Point) -> Option<Point
         .find(|&(_, exit)| exit > LENGTH_EPS)?;
     let t = (enter.max(0.0) + exit) / 2.0;
     Some(Point::new(origin.x + t * dir.x, origin.y + t * dir.y))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn nesting_is_counted_by_tags() {
+        let text = "<?xml version=\"1.0\"?>\n<!-- c --><a>\n<b/><c><d></d></c></a>";
+        assert_eq!(too_deep(text, 3), None);
+        assert_eq!(too_deep(text, 2), Some(3));
+    }
+
+    #[test]
+    fn a_map_nested_too_deep_is_an_error_not_a_stack_overflow() {
+        let depth = 20_000;
+        let gml = format!("<m>{}{}</m>", "<x>".repeat(depth), "</x>".repeat(depth));
+        match parse(&gml, None, 1.0) {
+            Err(RobocupError::Xml { message, .. }) => {
+                assert!(message.contains("nested more than 1000 deep"), "{message}")
+            }
+            other => panic!("{other:?}"),
+        }
+    }
 }
