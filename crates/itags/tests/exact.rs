@@ -147,3 +147,20 @@ fn exact_refuses_problems_too_large_for_it() {
     assert_eq!(o.status, Status::Limit);
     assert!(o.reason.unwrap().contains("at most 20 robots"));
 }
+
+/// With lazy PRM the pruning is not sound, so a finished search claims
+/// neither optimality nor a bound beyond the problem's own.
+#[test]
+fn exact_claims_nothing_with_a_sampling_planner() {
+    let p = common::random_problem(42, 2..4, 3..5);
+    let options = SolveOptions {
+        algorithm: Algorithm::Exact,
+        planner: PlannerKind::LazyPrm,
+        ..SolveOptions::default()
+    };
+    let o = Solver::new(&p, options).solve();
+    assert_eq!(o.status, Status::Solved, "{:?}", o.reason);
+    assert!(!o.stats.exact.unwrap().proven_optimal);
+    assert_eq!(o.stats.lower_bound, itags::schedule::lower_bound(&p));
+    assert!(verify(&p, &o.solution).is_empty());
+}

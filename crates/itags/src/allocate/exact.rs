@@ -375,12 +375,14 @@ pub(super) fn run(
         _ => first.found,
     };
     let finished = !bb.stopped;
+    let sound = shortest_paths(problem, options.planner);
     stats.exact = Some(ExactStats {
-        proven_optimal: finished && shortest_paths(problem, options.planner),
+        proven_optimal: finished && sound,
         itags_makespan,
         exact_nodes: bb.nodes,
     });
-    if let Some((_, s)) = &found {
+    // The search's bounds hold only where its pruning is sound.
+    if let Some((_, s)) = found.as_ref().filter(|_| sound) {
         // Finished, the answer is optimal and the bound meets it; stopped,
         // no schedule left unsearched can beat the least open bound.
         let proven = if finished {
