@@ -15,7 +15,7 @@
 
 use std::time::Duration;
 
-use crate::allocate::{exact_with, search, search_with, SearchOptions};
+use crate::allocate::{self, exact_with, search, search_with, SearchOptions};
 pub use crate::allocate::{Evaluate, EvaluateError, Progress, SearchStats};
 use crate::baselines::{self, Baseline, BaselineOptions};
 pub use crate::bytes::{bytes_text, parse_bytes, ByteSizeError};
@@ -181,19 +181,12 @@ impl<'p> Solver<'p> {
             Ok(b) => self.baseline(b),
             Err(_) => {
                 let options = self.options.search();
-                let built;
-                let motion = match self.motion {
-                    Some(m) => Some(m),
-                    None if self.options.algorithm == Algorithm::Exact => {
-                        built = Motion::new(self.problem, options.planner, options.seed);
-                        Some(&built)
-                    }
-                    None => None,
-                };
-                let run = match (self.options.algorithm, motion) {
-                    (Algorithm::Exact, Some(m)) => exact_with(self.problem, m, &options, progress),
-                    (_, Some(m)) => search_with(self.problem, m, &options, progress),
-                    (_, None) => search(self.problem, &options, progress),
+                let exact = self.options.algorithm == Algorithm::Exact;
+                let run = match (exact, self.motion) {
+                    (true, Some(m)) => exact_with(self.problem, m, &options, progress),
+                    (true, None) => allocate::exact(self.problem, &options, progress),
+                    (false, Some(m)) => search_with(self.problem, m, &options, progress),
+                    (false, None) => search(self.problem, &options, progress),
                 };
                 let (allocation, schedule) =
                     run.found.map_or((None, None), |(a, s)| (Some(a), Some(s)));

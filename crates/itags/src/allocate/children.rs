@@ -109,15 +109,16 @@ pub(super) fn schedule_children(
             let (t, r) = e.candidates[i];
             Makespan::Scheduled(prepared.child(&parent, r, t, 0).ok().map(|s| s.makespan))
         };
-        let every: Vec<usize> = (0..e.candidates.len()).collect();
-        let k = match e.evaluate {
-            Evaluate::Best(k) if k < e.candidates.len() => k,
-            _ => {
-                let all = batched(&every, e.deadline, schedule)?;
-                return Some((Some(parent.clone()), all));
+        // Every child when the batch holds them all (or no estimate can
+        // be made): the paper's algorithm.
+        let deferred = match e.evaluate {
+            Evaluate::Best(k) if k < e.candidates.len() => {
+                prepared.estimator(&parent).ok().map(|est| (k, est))
             }
+            _ => None,
         };
-        let Ok(estimator) = prepared.estimator(&parent) else {
+        let Some((k, estimator)) = deferred else {
+            let every: Vec<usize> = (0..e.candidates.len()).collect();
             let all = batched(&every, e.deadline, schedule)?;
             return Some((Some(parent.clone()), all));
         };

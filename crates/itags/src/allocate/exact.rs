@@ -25,7 +25,7 @@
 use std::time::Instant;
 
 use super::search::{self, Run};
-use super::{ExactStats, Progress, SearchOptions, SearchOutcome, SearchStats};
+use super::{time_limit_reached, ExactStats, Progress, SearchOptions, SearchOutcome, SearchStats};
 use crate::motion::Motion;
 use crate::problem::traits::unmet;
 use crate::problem::{Algorithm, Allocation, PlannerKind, Problem, RobotId, TaskId};
@@ -392,10 +392,7 @@ pub(super) fn run(
         };
         stats.lower_bound = stats.lower_bound.max(proven);
     }
-    let limit = || {
-        let t = options.time_limit.unwrap_or_default().as_secs_f64();
-        format!("time limit of {t:.3} s reached")
-    };
+    let limit = || time_limit_reached(options.time_limit.unwrap_or_default());
     let ending = match (found, finished) {
         (Some(f), true) => (Status::Solved, None, Some(f)),
         (Some(f), false) => {
@@ -479,14 +476,8 @@ fn timed_order(
             alloc.assign(TaskId::from(t), RobotId::from(r));
         }
     }
-    let n = problem.tasks().len();
-    let draft = Schedule {
-        order: order.iter().map(|&(t, _)| TaskId::from(t)).collect(),
-        start: vec![0.0; n],
-        end: vec![0.0; n],
-        makespan: 0.0,
-    };
+    let tasks: Vec<TaskId> = order.iter().map(|&(t, _)| TaskId::from(t)).collect();
     let scheduler = Scheduler::new(problem, motion, options.tabu);
-    let schedule = scheduler.prepare(&alloc).ok()?.improve(&draft, 0).ok()?;
+    let schedule = scheduler.prepare(&alloc).ok()?.from_order(&tasks, 0).ok()?;
     Some((alloc, schedule))
 }

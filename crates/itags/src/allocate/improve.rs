@@ -154,18 +154,10 @@ pub(super) fn improve(
                 })
                 .collect();
             out.evaluated += batch.len() as u64;
-            let bar = incumbent.makespan * (1.0 - 1e-9);
-            let best = tried
-                .into_iter()
-                .flatten()
-                .filter(|(_, s)| s.makespan < bar)
-                .reduce(|a, b| if b.1.makespan < a.1.makespan { b } else { a });
+            let best = best_below(tried.into_iter().flatten(), incumbent.makespan, |t| &t.1);
             if let Some((a, s)) = best {
-                found(s.makespan);
                 out.alloc = a;
-                out.schedule = s;
-                out.improvements += 1;
-                out.last = Some(clock.elapsed().as_secs_f64());
+                out.accept(s, clock, &mut found);
                 continue 'outer;
             }
         }
@@ -177,16 +169,40 @@ pub(super) fn improve(
             let better = kick(scheduler, iterations, &out, kicks);
             out.evaluated += BATCH as u64;
             if let Some(better) = better {
-                found(better.makespan);
-                out.schedule = better;
-                out.improvements += 1;
-                out.last = Some(clock.elapsed().as_secs_f64());
+                out.accept(better, clock, &mut found);
                 continue 'outer;
             }
         }
         out.converged = true;
         return out;
     }
+}
+
+impl Improved {
+    /// `schedule` (of `self.alloc`) is the new incumbent.
+    fn accept(&mut self, schedule: Schedule, clock: Instant, found: &mut impl FnMut(f64)) {
+        found(schedule.makespan);
+        self.schedule = schedule;
+        self.improvements += 1;
+        self.last = Some(clock.elapsed().as_secs_f64());
+    }
+}
+
+/// The item of least makespan that beats `incumbent` (by more than
+/// rounding), the first of equals.
+fn best_below<T>(
+    items: impl Iterator<Item = T>,
+    incumbent: f64,
+    schedule: impl Fn(&T) -> &Schedule,
+) -> Option<T> {
+    let bar = incumbent * (1.0 - 1e-9);
+    items.filter(|t| schedule(t).makespan < bar).reduce(|a, b| {
+        if schedule(&b).makespan < schedule(&a).makespan {
+            b
+        } else {
+            a
+        }
+    })
 }
 
 /// The best of a batch of kicked orders of the incumbent, each searched by
@@ -199,7 +215,7 @@ fn kick(scheduler: &Scheduler, iterations: usize, out: &Improved, seed: u64) -> 
         return None;
     }
     let mut rng = Pcg64Mcg::seed_from_u64(seed);
-    let orders: Vec<Schedule> = (0..BATCH)
+    let orders: Vec<Vec<TaskId>> = (0..BATCH)
         .map(|_| {
             let mut order = out.schedule.order.clone();
             for _ in 0..rng.gen_range(1..=n) {
@@ -208,19 +224,12 @@ fn kick(scheduler: &Scheduler, iterations: usize, out: &Improved, seed: u64) -> 
                     order.swap(i, i + 1);
                 }
             }
-            Schedule {
-                order,
-                ..out.schedule.clone()
-            }
+            order
         })
         .collect();
-    let bar = out.schedule.makespan * (1.0 - 1e-9);
     let tried: Vec<Schedule> = orders
         .par_iter()
-        .filter_map(|o| prepared.improve(o, iterations).ok())
+        .filter_map(|o| prepared.from_order(o, iterations).ok())
         .collect();
-    tried
-        .into_iter()
-        .filter(|s| s.makespan < bar)
-        .reduce(|a, b| if b.makespan < a.makespan { b } else { a })
+    best_below(tried.into_iter(), out.schedule.makespan, |s| s)
 }

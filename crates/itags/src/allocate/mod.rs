@@ -280,6 +280,11 @@ fn pruned_by_cause<S: Serializer>(motion: &u64, s: S) -> Result<S::Ok, S::Error>
     Pruned { motion: *motion }.serialize(s)
 }
 
+/// The reason a run gives when its time limit ends it.
+fn time_limit_reached(limit: Duration) -> String {
+    format!("time limit of {:.3} s reached", limit.as_secs_f64())
+}
+
 /// What a search found.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SearchOutcome {
@@ -322,6 +327,18 @@ pub fn search(
     let clock = Instant::now();
     let motion = Motion::new(problem, options.planner, options.seed);
     search::run(problem, &motion, options, clock, progress)
+}
+
+/// The exact solver (`--algorithm exact`; see [`exact_with`]), with a
+/// motion layer of its own, as [`search`] has.
+pub fn exact(
+    problem: &Problem,
+    options: &SearchOptions,
+    progress: impl FnMut(&Progress),
+) -> SearchOutcome {
+    let clock = Instant::now();
+    let motion = Motion::new(problem, options.planner, options.seed);
+    exact::run(problem, &motion, options, clock, progress)
 }
 
 /// The exact solver (`--algorithm exact`) on `problem` with `motion`: a

@@ -12,9 +12,12 @@ use super::heuristics::{apr_of, nsq, tetaq};
 use super::improve::improve;
 use super::nodes::{member_hash, Expanded, Node, Origin, Seen, NODE_BYTES, SEEN_BYTES};
 use super::reach::reachability;
-use super::{Evaluate, ImproveStats, Progress, SearchOptions, SearchOutcome, SearchStats};
+use super::{
+    time_limit_reached, Evaluate, ImproveStats, Progress, SearchOptions, SearchOutcome, SearchStats,
+};
 use crate::bytes::{bytes_text, resident_bytes};
 use crate::motion::Motion;
+use crate::problem::ranges;
 use crate::problem::traits::{task_mismatch, task_mismatch_with, total_required, trait_mismatch};
 use crate::problem::{Algorithm, Allocation, PlannerKind, Problem, RobotId, TaskId};
 use crate::schedule::solution::{solution_file, unsolved_file};
@@ -53,6 +56,8 @@ pub(super) fn run(
         last_generated: 0,
         progress,
         last_report: Instant::now(),
+        deadline: options.time_limit.and_then(|t| clock.checked_add(t)),
+        incumbent: None,
     };
     search.run()
 }
@@ -83,6 +88,23 @@ struct Search<'a, F> {
     last_generated: usize,
     progress: F,
     last_report: Instant,
+    /// When expansions stop scheduling children: the time limit, or the
+    /// end of an improvement budget.
+    deadline: Option<Instant>,
+    /// The best makespan found so far, while improving.
+    incumbent: Option<f64>,
+}
+
+/// What the next node of the open list turned out to be.
+enum Next {
+    /// The open list is empty.
+    Empty,
+    /// A limit came first.
+    Limit(String),
+    /// Pruned or requeued: go on with the next.
+    Skip,
+    /// A node to test and expand, with its allocation, schedule and hash.
+    Node(Node, Allocation, Option<Schedule>, u64),
 }
 
 /// How an iteration of the search ended the run.
@@ -105,32 +127,21 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
         if let Err(e) = self.push_root() {
             return (Status::Infeasible, Some(e), None);
         }
-        while let Some(node) = self.open.pop() {
-            self.memory -= NODE_BYTES;
-            self.report_progress();
-            if let Some(why) = self.limit_before_expanding() {
-                return (Status::Limit, Some(why), None);
-            }
-            self.stats.evaluated += u64::from(node.estimated);
-            let Some((alloc, schedule, hash)) = self.rebuild(&node) else {
-                self.stats.pruned_motion += 1;
-                continue;
+        loop {
+            let (node, alloc, schedule, hash) = match self.next() {
+                Next::Empty => break,
+                Next::Limit(why) => return (Status::Limit, Some(why), None),
+                Next::Skip => continue,
+                Next::Node(node, alloc, schedule, hash) => (node, alloc, schedule, hash),
             };
-            if node.estimated && self.requeue(&node, schedule.as_ref()) {
-                continue;
-            }
             if node.mismatch <= 0.0 {
                 match self.complete(alloc, schedule) {
                     Some(found) => return (Status::Solved, None, Some(self.improve(found))),
                     None => continue,
                 }
             }
-            if !self.expand(alloc, schedule, hash) {
-                let why = self.limit_before_expanding();
+            if let Err(why) = self.grow(alloc, schedule, hash) {
                 return (Status::Limit, why, None);
-            }
-            if let Some(why) = self.limit_after_expanding() {
-                return (Status::Limit, Some(why), None);
             }
         }
         let why =
@@ -183,6 +194,47 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
         Some((alloc, Some(schedule.ok()?), hash))
     }
 
+    /// The next node of the open list, rebuilt, unless a limit comes first
+    /// or it is pruned (no schedule) or requeued (its real key no longer
+    /// comes first).
+    fn next(&mut self) -> Next {
+        let Some(node) = self.open.pop() else {
+            return Next::Empty;
+        };
+        self.memory -= NODE_BYTES;
+        self.report_progress();
+        if let Some(why) = self.limit_before_expanding() {
+            return Next::Limit(why);
+        }
+        self.stats.evaluated += u64::from(node.estimated);
+        let Some((alloc, schedule, hash)) = self.rebuild(&node) else {
+            self.stats.pruned_motion += 1;
+            return Next::Skip;
+        };
+        if node.estimated && self.requeue(&node, schedule.as_ref()) {
+            return Next::Skip;
+        }
+        Next::Node(node, alloc, schedule, hash)
+    }
+
+    /// Expands a node, then checks the limits: Err with the limit that
+    /// ended the run (None: the expansion was cut short at `deadline`
+    /// before any limit, by an improvement budget).
+    fn grow(
+        &mut self,
+        alloc: Allocation,
+        schedule: Option<Schedule>,
+        hash: u64,
+    ) -> Result<(), Option<String>> {
+        if !self.expand(alloc, schedule, hash) {
+            return Err(self.limit_before_expanding());
+        }
+        match self.limit_after_expanding() {
+            Some(why) => Err(Some(why)),
+            None => Ok(()),
+        }
+    }
+
     /// A node popped on its estimate, now scheduled: back into the open list
     /// on its real key if that no longer comes first (the estimate is an
     /// upper bound, so this only happens by rounding). True if requeued.
@@ -226,7 +278,7 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
             generated: self.stats.generated,
             open: self.open.len() as u64,
             best_apr: self.stats.best_apr,
-            incumbent: None,
+            incumbent: self.incumbent,
         });
     }
 
@@ -240,47 +292,49 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
         let Some(budget) = self.options.improve else {
             return first;
         };
-        let now = Instant::now();
-        let mut deadline = now
-            .checked_add(budget)
-            .unwrap_or(now + Duration::from_secs(1 << 40));
-        let limit = self
-            .options
-            .time_limit
-            .and_then(|t| self.clock.checked_add(t));
-        let by_limit = limit.is_some_and(|l| l <= deadline);
-        if let Some(l) = limit.filter(|_| by_limit) {
+        // At most the longest solver time there is, so that it stays an
+        // instant (a library caller may pass Duration::MAX).
+        let budget = budget.min(Duration::from_secs_f64(ranges::SECONDS));
+        let mut deadline = Instant::now() + budget;
+        let by_limit = self.deadline.is_some_and(|l| l <= deadline);
+        if let Some(l) = self.deadline.filter(|_| by_limit) {
             deadline = l;
         }
+        // Expansions stop at the budget too.
+        self.deadline = Some(deadline);
         let mut report = ImproveStats {
             first_makespan: first.1.makespan,
             ..ImproveStats::default()
         };
         let mut best = self.local(first, deadline, &mut report);
         let stop = loop {
+            self.incumbent = Some(best.1.makespan);
             if Instant::now() >= deadline {
                 break by_limit.then(|| self.limit_before_expanding()).flatten();
             }
-            let Some(node) = self.open.pop() else {
-                report.improve_converged = true;
-                break None;
-            };
-            self.memory -= NODE_BYTES;
-            if let Some(why) = self.limit_before_expanding() {
-                break Some(why);
-            }
-            self.stats.evaluated += u64::from(node.estimated);
-            let Some((alloc, schedule, hash)) = self.rebuild(&node) else {
-                self.stats.pruned_motion += 1;
-                continue;
+            let (node, alloc, schedule, hash) = match self.next() {
+                Next::Empty => {
+                    report.improve_converged = true;
+                    break None;
+                }
+                Next::Limit(why) => break Some(why),
+                Next::Skip => continue,
+                Next::Node(node, alloc, schedule, hash) => (node, alloc, schedule, hash),
             };
             let scheduler = &self.scheduler;
             let bound = timed(&mut self.scheduling, || {
                 scheduler.prepare(&alloc).map(|p| p.lower_bound())
             });
-            if bound.map_or(true, |b| b >= best.1.makespan * (1.0 - 1e-9)) {
-                self.stats.pruned_bound += 1;
-                continue;
+            match bound {
+                Err(_) => {
+                    self.stats.pruned_motion += 1;
+                    continue;
+                }
+                Ok(b) if b >= best.1.makespan * (1.0 - 1e-9) => {
+                    self.stats.pruned_bound += 1;
+                    continue;
+                }
+                Ok(_) => {}
             }
             if node.mismatch <= 0.0 {
                 let found = self.complete(alloc, schedule);
@@ -292,11 +346,8 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
                 }
                 continue;
             }
-            if !self.expand(alloc, schedule, hash) {
-                break self.limit_before_expanding();
-            }
-            if let Some(why) = self.limit_after_expanding() {
-                break Some(why);
+            if let Err(why) = self.grow(alloc, schedule, hash) {
+                break why;
             }
         };
         self.stats.stopped_by = stop;
@@ -348,10 +399,7 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
     fn limit_before_expanding(&self) -> Option<String> {
         if let Some(limit) = self.options.time_limit {
             if self.clock.elapsed() >= limit {
-                return Some(format!(
-                    "time limit of {:.3} s reached",
-                    limit.as_secs_f64()
-                ));
+                return Some(time_limit_reached(limit));
             }
         }
         if self
@@ -496,10 +544,7 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
             .collect();
         let key = |i: usize, makespan: f64| self.key(mismatches[i], makespan);
         let mut scheduling = 0.0;
-        let deadline = self
-            .options
-            .time_limit
-            .and_then(|t| self.clock.checked_add(t));
+        let deadline = self.deadline;
         let scheduled = schedule_children(
             &Expansion {
                 scheduler: &self.scheduler,

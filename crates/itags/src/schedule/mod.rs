@@ -235,7 +235,17 @@ impl<'s, 'a> Prepared<'s, 'a> {
         schedule: &Schedule,
         iterations: usize,
     ) -> Result<Schedule, ScheduleError> {
-        let order: Vec<usize> = schedule.order.iter().map(|t| t.index()).collect();
+        self.from_order(&schedule.order, iterations)
+    }
+
+    /// The schedule of `order` (a linear extension of precedence), then at
+    /// most `iterations` of tabu search from it (0: that order's times).
+    pub fn from_order(
+        &self,
+        order: &[TaskId],
+        iterations: usize,
+    ) -> Result<Schedule, ScheduleError> {
+        let order: Vec<usize> = order.iter().map(|t| t.index()).collect();
         tabu::tabu(&self.0, &order, iterations)
     }
 
