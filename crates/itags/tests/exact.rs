@@ -109,10 +109,17 @@ fn exact_matches_brute_force_on_tiny_random_problems() {
 }
 
 /// A time limit ends the branch and bound with the best found, not
-/// claimed optimal, and the solution still verifies.
+/// claimed optimal, and the solution still verifies. (6 robots x 15 tasks
+/// of the mrta form: none of 10 is proven within 30 s.)
 #[test]
 fn exact_at_a_time_limit_returns_the_best_found() {
-    let p = common::random_problem(11, 6..7, 12..13);
+    let generator = itags::domain::mrta::Mrta {
+        robots: 6..=6,
+        tasks: 15..=15,
+        return_depot: true,
+        ..Default::default()
+    };
+    let (p, _) = Problem::from_file(&generator.generate(0), None).unwrap();
     let options = SolveOptions {
         algorithm: Algorithm::Exact,
         time_limit: Some(std::time::Duration::from_millis(300)),
@@ -120,11 +127,7 @@ fn exact_at_a_time_limit_returns_the_best_found() {
     };
     let o = Solver::new(&p, options).solve();
     let e = o.stats.exact.clone().unwrap();
-    if e.proven_optimal {
-        // It finished in time: nothing to check about limits.
-        assert!(o.stats.stopped_by.is_none());
-        return;
-    }
+    assert!(!e.proven_optimal);
     assert_eq!(o.status, Status::Solved, "{:?}", o.reason);
     assert!(o
         .stats
@@ -133,7 +136,9 @@ fn exact_at_a_time_limit_returns_the_best_found() {
         .unwrap()
         .contains("time limit"));
     assert!(verify(&p, &o.solution).is_empty());
-    assert!(o.stats.lower_bound <= o.solution.makespan.unwrap());
+    let makespan = o.solution.makespan.unwrap();
+    assert!(o.stats.lower_bound <= makespan);
+    assert!(makespan <= e.itags_makespan.unwrap());
 }
 
 #[test]
