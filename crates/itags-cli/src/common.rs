@@ -11,7 +11,10 @@ pub const EXIT_OK: u8 = 0;
 
 /// Exit status when some input was invalid, or there is no answer (no path).
 pub const EXIT_INVALID: u8 = 1;
-// Usage errors exit with 2 (clap's convention).
+
+/// Exit status of a usage error: a flag out of range or that does not fit
+/// the others (clap's convention, which its own errors use).
+pub const EXIT_USAGE: u8 = 2;
 
 /// Exit status when a limit ended a run before it found a solution.
 pub const EXIT_LIMIT: u8 = 3;
@@ -23,6 +26,12 @@ pub const EXIT_INCOMPLETE: u8 = 4;
 pub fn fail(msg: String) -> ExitCode {
     say!("error: {msg}");
     ExitCode::from(EXIT_INVALID)
+}
+
+/// Prints a usage error and gives its exit status.
+pub fn usage(msg: &str) -> ExitCode {
+    say!("error: {msg}");
+    ExitCode::from(EXIT_USAGE)
 }
 
 /// Loads a problem, printing its errors (and nothing else) when invalid.

@@ -24,11 +24,11 @@ pub fn experiment(
     for c in extra {
         match Config::parse(c) {
             Ok(c) => configs.push(c),
-            Err(e) => return fail(e.to_string()),
+            Err(e) => return usage(&e.to_string()),
         }
     }
     if configs.is_empty() {
-        return fail("no configuration: give a suite or --config".to_string());
+        return usage("no configuration: give a suite or --config");
     }
     let mut files: Vec<PathBuf> = match std::fs::read_dir(dir) {
         Ok(entries) => entries

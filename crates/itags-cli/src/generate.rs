@@ -11,21 +11,30 @@ use crate::GenerateArgs;
 pub fn generate(args: &GenerateArgs) -> ExitCode {
     let (generator, cause) = match generator(args) {
         Ok(g) => g,
-        Err(e) => return fail(e),
+        Err(e) => return usage(&e),
     };
-    let (count, seed, out) = (args.count, args.seed, args.out.as_deref());
-    if out.is_none() && count != 1 {
-        return fail("give --out DIR to write more than one problem".to_string());
+    let (count, seed) = (args.count, args.seed);
+    if args.out_dir.is_none() && count != 1 {
+        return usage("give --out-dir DIR to write more than one problem");
     }
-    if let Some(dir) = out {
+    // The folder the problems are written to (map files are referred to
+    // from there), if not standard output.
+    let dir = match (&args.out_dir, &args.output) {
+        (Some(d), _) => Some(d.clone()),
+        (None, Some(f)) => Some(match f.parent() {
+            Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+            _ => std::path::PathBuf::from("."),
+        }),
+        (None, None) => None,
+    };
+    if let Some(dir) = &dir {
         if let Err(e) = std::fs::create_dir_all(dir) {
             return fail(format!("cannot create {}: {e}", dir.display()));
         }
     }
     for s in seed..seed + count {
         let mut file = generator.generate(s);
-        // A map file is referred to from where the problem is written.
-        if let Some(dir) = out {
+        if let Some(dir) = &dir {
             if let Err(e) = rebase_map_file(&mut file, dir) {
                 return fail(format!(
                     "cannot refer to the map from {}: {e}",
@@ -33,14 +42,17 @@ pub fn generate(args: &GenerateArgs) -> ExitCode {
                 ));
             }
         }
-        if let Err(report) = Problem::from_file(&file, out) {
+        if let Err(report) = Problem::from_file(&file, dir.as_deref()) {
             return fail(format!(
                 "generated problem {s} {cause}:\n{}",
                 report.render(None)
             ));
         }
         let text = to_pretty_json(&file);
-        let target = out.map(|d| d.join(format!("{}.json", file.name)));
+        let target = match (&args.out_dir, &args.output) {
+            (Some(d), _) => Some(d.join(format!("{}.json", file.name))),
+            (None, f) => f.clone(),
+        };
         if let Err(e) = write_output(&text, target.as_deref()) {
             return fail(e);
         }

@@ -57,7 +57,8 @@ use itags::solve::{Algorithm, PlannerKind};
 #[command(
     name = "itags",
     version,
-    about = "Trait-based task allocation and scheduling for heterogeneous robot teams (ITAGS)"
+    about = "Trait-based task allocation and scheduling for heterogeneous robot teams (ITAGS)",
+    after_help = "Outputs: -o/--output FILE names a file a command writes, --out-dir DIR a folder."
 )]
 struct Cli {
     #[command(subcommand)]
@@ -95,7 +96,7 @@ enum Command {
         #[arg(long)]
         planner: Option<PlannerKind>,
         /// Seed of sampling planners (default: the problem's, else 0).
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         seed: Option<u64>,
     },
     /// Schedule a given allocation: print an itags-solution/1 file with the
@@ -112,7 +113,7 @@ enum Command {
         #[arg(long)]
         planner: Option<PlannerKind>,
         /// Seed of sampling planners (default: the problem's, else 0).
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         seed: Option<u64>,
         /// Write the solution here instead of standard output.
         #[arg(short, long)]
@@ -141,35 +142,35 @@ enum Command {
         #[arg(long)]
         problems: PathBuf,
         /// The results file (JSON lines), appended to.
-        #[arg(long)]
-        out: PathBuf,
+        #[arg(short, long, alias = "out")]
+        output: PathBuf,
         /// Extra configurations, `itags:ALPHA`, `sequential`, `cfla`, `cfla2`
         /// or `ccf`; repeatable.
         #[arg(long)]
         config: Vec<String>,
         /// Wall-time limit of each run, seconds.
-        #[arg(long, default_value = "60", value_parser = common::positive_seconds)]
+        #[arg(long, allow_negative_numbers = true, default_value = "60", value_parser = common::positive_seconds)]
         time_limit: f64,
         /// Open-list limit of each run, nodes.
-        #[arg(long, default_value_t = 2_000_000, value_parser = clap::value_parser!(u64).range(1..))]
+        #[arg(long, allow_negative_numbers = true, default_value_t = 2_000_000, value_parser = at_least_one::<u64>)]
         open_limit: u64,
         /// Memory limit of each run (what its search holds), e.g. 2GiB.
-        #[arg(long, default_value = "2GiB", value_parser = itags::solve::parse_bytes)]
+        #[arg(long, allow_negative_numbers = true, default_value = "2GiB", value_parser = itags::solve::parse_bytes)]
         memory_limit: u64,
         /// Runs at a time (each run also schedules in parallel).
-        #[arg(long, default_value_t = 1, value_parser = at_least_one)]
+        #[arg(long, allow_negative_numbers = true, default_value_t = 1, value_parser = at_least_one::<usize>)]
         jobs: usize,
         /// Seed of every run.
-        #[arg(long, default_value_t = 0)]
+        #[arg(long, allow_negative_numbers = true, default_value_t = 0)]
         seed: u64,
         /// Keep improving each first solution for this many seconds
         /// (within --time-limit).
-        #[arg(long, value_parser = common::positive_seconds)]
+        #[arg(long, allow_negative_numbers = true, value_parser = common::positive_seconds)]
         improve: Option<f64>,
     },
     /// Tables of an experiment's results: solved % and tasks completed, and
     /// per metric the median, mean and median ratio to a baseline
-    /// configuration, with Kruskal-Wallis and Dunn p-values; with --out also
+    /// configuration, with Kruskal-Wallis and Dunn p-values; with --out-dir also
     /// report.md and the figures as SVG and PNG.
     Report {
         /// The results file (JSON lines) of `itags experiment`.
@@ -178,8 +179,8 @@ enum Command {
         #[arg(long, default_value = "itags-a0.5")]
         baseline: String,
         /// Also write report.md and the figures (SVG and PNG) to this folder.
-        #[arg(long)]
-        out: Option<PathBuf>,
+        #[arg(long, alias = "out")]
+        out_dir: Option<PathBuf>,
     },
     /// Draw a problem (and a solution: paths and a Gantt chart) as SVG or
     /// PNG.
@@ -192,7 +193,7 @@ enum Command {
         #[arg(short, long)]
         output: PathBuf,
         /// Pixels per SVG unit of a PNG (the SVG is 840 units wide).
-        #[arg(long, default_value_t = 2.0)]
+        #[arg(long, allow_negative_numbers = true, default_value_t = 2.0)]
         scale: f32,
         /// Draw the solution even when `itags verify` rejects it (to see
         /// what is wrong with it).
@@ -215,7 +216,7 @@ pub struct SolveArgs {
     /// The problem file.
     problem: PathBuf,
     /// Weight of NSQ in TETAQ = (1 - alpha) APR + alpha NSQ, in [0, 1].
-    #[arg(long, value_parser = share)]
+    #[arg(long, allow_negative_numbers = true, value_parser = share)]
     alpha: Option<f64>,
     /// itags (interleaved), sequential (ITAGS_S), exact (a proven optimum
     /// for small problems), or a baseline: cfla, cfla2, ccf.
@@ -225,17 +226,17 @@ pub struct SolveArgs {
     #[arg(long)]
     planner: Option<PlannerKind>,
     /// Wall-time limit in seconds.
-    #[arg(long, value_parser = common::positive_seconds)]
+    #[arg(long, allow_negative_numbers = true, value_parser = common::positive_seconds)]
     time_limit: Option<f64>,
     /// Limit on expanded search nodes.
-    #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+    #[arg(long, allow_negative_numbers = true, value_parser = at_least_one::<u64>)]
     node_limit: Option<u64>,
     /// Seconds per time step of the baselines (cfla, cfla2, ccf).
-    #[arg(long, default_value = "1", value_parser = common::positive_seconds)]
+    #[arg(long, allow_negative_numbers = true, default_value = "1", value_parser = common::positive_seconds)]
     step: f64,
     /// Limit on memory, e.g. 4GiB or 500MB: on what the search holds, and
     /// on the whole process's resident memory.
-    #[arg(long, default_value = "2GiB", value_parser = itags::solve::parse_bytes)]
+    #[arg(long, allow_negative_numbers = true, default_value = "2GiB", value_parser = itags::solve::parse_bytes)]
     memory_limit: u64,
     /// Which children ITAGS schedules as it generates them: all (the
     /// paper's algorithm), or the best N by an estimate from their
@@ -245,10 +246,10 @@ pub struct SolveArgs {
     /// After the first solution, keep improving it for this many seconds
     /// (within --time-limit) by a local search over allocations (itags,
     /// sequential).
-    #[arg(long, value_parser = common::positive_seconds)]
+    #[arg(long, allow_negative_numbers = true, value_parser = common::positive_seconds)]
     improve: Option<f64>,
     /// Seed of every random choice.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     seed: Option<u64>,
     /// Write the solution here instead of standard output.
     #[arg(short, long)]
@@ -260,10 +261,10 @@ pub struct GenerateArgs {
     /// The domain: icra2021, emergency or mrta.
     domain: itags::domain::Domain,
     /// How many problems.
-    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 1, value_parser = at_least_one::<u64>)]
     count: u64,
     /// Seed of the first problem; the others take the next seeds.
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0)]
     seed: u64,
     /// Robots per problem, `N` or `LO..HI` (default 6..12; mrta 3).
     #[arg(long)]
@@ -276,38 +277,41 @@ pub struct GenerateArgs {
     /// city (a street grid), or PATH.gml, a RoboCup Rescue map with its
     /// scenario.xml beside it (refuges become hospitals, civilians
     /// survivors, agents robot starts). Problems refer to the map file by a
-    /// path relative to --out (without --out: as given). Not for mrta,
+    /// path relative to where they are written. Not for mrta,
     /// whose map is an open grid.
     #[arg(long)]
     map: Option<String>,
     /// Multiplies a RoboCup map's coordinates (0.001 for millimetres).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     scale: Option<f64>,
     /// icra2021 only: the share of survivors put on roofs, where only
     /// aerial robots reach them (default 0, the paper's generator).
-    #[arg(long, value_parser = share)]
+    #[arg(long, allow_negative_numbers = true, value_parser = share)]
     roof_survivors: Option<f64>,
     /// mrta only: the number of skills (default 3).
-    #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+    #[arg(long, allow_negative_numbers = true, value_parser = at_least_one::<u64>)]
     skills: Option<u64>,
     /// mrta only: random precedence pairs between the tasks, acyclic
     /// (default 1; fewer when the tasks have fewer pairs).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     precedence: Option<u64>,
     /// mrta only: the robots must end at a second depot, an `end-depot`
     /// task after all others that every robot attends.
     #[arg(long)]
     return_depot: bool,
-    /// Folder for the files (created if missing); standard output for a
-    /// single problem without it.
-    #[arg(long)]
-    out: Option<PathBuf>,
+    /// Folder for the files, `<domain>-<seed>.json` (created if missing).
+    #[arg(long, alias = "out", conflicts_with = "output")]
+    out_dir: Option<PathBuf>,
+    /// Write the one problem (--count 1) to this file instead of standard
+    /// output.
+    #[arg(short, long)]
+    output: Option<PathBuf>,
 }
 
 /// A whole number, at least 1 (a clap value parser).
-fn at_least_one(text: &str) -> Result<usize, String> {
-    match text.parse::<usize>() {
-        Ok(n) if n >= 1 => Ok(n),
+fn at_least_one<T: std::str::FromStr + From<u8> + PartialOrd>(text: &str) -> Result<T, String> {
+    match text.parse::<T>() {
+        Ok(n) if n >= T::from(1) => Ok(n),
         _ => Err(format!("{text:?} is not a whole number of at least 1")),
     }
 }
@@ -350,12 +354,12 @@ fn main() -> ExitCode {
         Command::Report {
             results,
             baseline,
-            out,
-        } => experiment::report(&results, &baseline, out.as_deref()),
+            out_dir,
+        } => experiment::report(&results, &baseline, out_dir.as_deref()),
         Command::Experiment {
             suite,
             problems,
-            out,
+            output,
             config,
             time_limit,
             open_limit,
@@ -366,7 +370,7 @@ fn main() -> ExitCode {
         } => experiment::experiment(
             suite,
             &problems,
-            &out,
+            &output,
             &config,
             RunLimits {
                 time: std::time::Duration::from_secs_f64(time_limit),

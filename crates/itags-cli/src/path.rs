@@ -22,7 +22,7 @@ pub fn path(
     };
     let Some(sid) = problem.species().iter().position(|s| s.name == species) else {
         let known: Vec<&str> = problem.species().iter().map(|s| s.name.as_str()).collect();
-        return fail(format!(
+        return usage(&format!(
             "unknown species \"{species}\"; known species: {}",
             known.join(", ")
         ));
@@ -41,7 +41,7 @@ pub fn path(
     };
     let (a, b) = match (point(from), point(to)) {
         (Ok(a), Ok(b)) => (a, b),
-        (Err(e), _) | (_, Err(e)) => return fail(e),
+        (Err(e), _) | (_, Err(e)) => return usage(&e),
     };
     let (kind, seed) = motion_choice(&problem, planner, seed);
     let motion = Motion::new(&problem, kind, seed);

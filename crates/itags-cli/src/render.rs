@@ -12,7 +12,7 @@ pub fn render_picture(
     force: bool,
 ) -> ExitCode {
     if picture_kind(output).is_none() {
-        return fail(format!(
+        return usage(&format!(
             "{}: name the picture .svg or .png",
             output.display()
         ));

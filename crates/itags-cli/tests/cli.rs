@@ -173,7 +173,8 @@ fn path_prints_length_and_polyline_as_json() {
         ])
         .output()
         .unwrap();
-    assert_eq!(out.status.code(), Some(1));
+    // A name the problem does not have is a usage error.
+    assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("unknown species \"tank\""));
     let out = itags()
         .args([
@@ -188,6 +189,7 @@ fn path_prints_length_and_polyline_as_json() {
         ])
         .output()
         .unwrap();
+    assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("\"1;1\" is neither X,Y nor a place"));
 }
 
@@ -408,7 +410,7 @@ fn solve_prints_a_verified_solution_and_documented_exit_codes() {
         .args(["-o", "tiny.gif"])
         .output()
         .unwrap();
-    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("name the picture .svg or .png"));
     // Another problem's solution is refused, and drawn with --force.
     let render_small = |force: bool| {
@@ -450,6 +452,9 @@ fn solve_prints_a_verified_solution_and_documented_exit_codes() {
         ("--node-limit", "0"),
         ("--time-limit", "0"),
         ("--time-limit", "1e20"),
+        ("--time-limit", "-5"),
+        ("--node-limit", "-1"),
+        ("--improve", "-1"),
         ("--memory-limit", "0"),
     ] {
         let out = itags()
@@ -485,7 +490,7 @@ fn generate_writes_valid_deterministic_problems() {
     assert!(String::from_utf8_lossy(&out.stdout).contains("\"roof-survivor-"));
     assert_eq!(roofs("icra2021", "1.5").status.code(), Some(2));
     let out = roofs("emergency", "0.5");
-    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("for icra2021 only"));
     let run = |out: &std::path::Path| {
         itags()
@@ -493,7 +498,7 @@ fn generate_writes_valid_deterministic_problems() {
                 "generate", "icra2021", "--count", "3", "--seed", "7", "--robots", "6..8",
                 "--tasks", "12",
             ])
-            .arg("--out")
+            .arg("--out-dir")
             .arg(out)
             .output()
             .unwrap()
@@ -524,8 +529,34 @@ fn generate_writes_valid_deterministic_problems() {
         .args(["generate", "icra2021", "--robots", "9..3"])
         .output()
         .unwrap();
-    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("give N or LO..HI"));
+    // One problem to a file, or many to a folder; the old `--out` is the
+    // folder's synonym.
+    let single = dir.join("single.json");
+    let out = itags()
+        .args(["generate", "icra2021", "--seed", "7", "--robots", "6..8", "--tasks", "12", "-o"])
+        .arg(&single)
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    assert_eq!(
+        std::fs::read(&single).unwrap(),
+        std::fs::read(dir.join("a").join("icra2021-7.json")).unwrap()
+    );
+    let out = itags()
+        .args(["generate", "icra2021", "--count", "2", "--out"])
+        .arg(dir.join("c"))
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    assert!(dir.join("c").join("icra2021-1.json").exists());
+    let out = itags()
+        .args(["generate", "icra2021", "--count", "2"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--out-dir"));
     let out = itags().args(["generate", "warehouse"]).output().unwrap();
     assert!(String::from_utf8_lossy(&out.stderr).contains("unknown domain \"warehouse\""));
     std::fs::remove_dir_all(&dir).ok();
@@ -585,7 +616,7 @@ fn generate_mrta_takes_its_own_options_and_no_others() {
         ),
     ] {
         let out = run(args);
-        assert_eq!(out.status.code(), Some(1), "{args:?}");
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
         let stderr = String::from_utf8_lossy(&out.stderr);
         assert!(stderr.contains(message), "{args:?}: {stderr}");
     }
@@ -598,7 +629,7 @@ fn experiment_writes_a_line_per_run_and_resumes() {
     let problems = dir.join("problems");
     let gen = itags()
         .args([
-            "generate", "icra2021", "--count", "2", "--robots", "6", "--tasks", "12..13", "--out",
+            "generate", "icra2021", "--count", "2", "--robots", "6", "--tasks", "12..13", "--out-dir",
         ])
         .arg(&problems)
         .output()
@@ -609,7 +640,7 @@ fn experiment_writes_a_line_per_run_and_resumes() {
         itags()
             .args(["experiment", "sequential", "--problems"])
             .arg(&problems)
-            .arg("--out")
+            .arg("--output")
             .arg(&results)
             .args(["--time-limit", "30"])
             .args(extra)
@@ -662,7 +693,7 @@ fn experiment_writes_a_line_per_run_and_resumes() {
     let out = itags()
         .args(["experiment", "alpha", "--problems"])
         .arg(&problems)
-        .arg("--out")
+        .arg("--output")
         .arg(&results)
         .args(["--time-limit", "1"])
         .output()
@@ -695,7 +726,7 @@ fn experiment_writes_a_line_per_run_and_resumes() {
     let out = itags()
         .arg("report")
         .arg(&results)
-        .arg("--out")
+        .arg("--out-dir")
         .arg(&figures)
         .output()
         .unwrap();
@@ -823,7 +854,7 @@ fn generate_emergency_and_the_baselines_suite_end_to_end() {
                 "6",
                 "--tasks",
                 "12",
-                "--out",
+                "--out-dir",
             ])
             .arg(out)
             .output()
@@ -849,7 +880,7 @@ fn generate_emergency_and_the_baselines_suite_end_to_end() {
     let out = itags()
         .args(["experiment", "baselines", "--problems"])
         .arg(&problems)
-        .arg("--out")
+        .arg("--output")
         .arg(&results)
         .args(["--time-limit", "30"])
         .output()
