@@ -149,7 +149,8 @@ impl Diagnostic {
 }
 
 impl fmt::Display for Diagnostic {
-    /// `LINE:COL: error: PATH (ITEM): MESSAGE` and, on the next line, the help.
+    /// `LINE:COL: error: PATH (ITEM): MESSAGE` and, on the next line, the
+    /// help; the path of the whole document is left out.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         if let Some(loc) = self.location {
             write!(f, "{}:{}: ", loc.line, loc.column)?;
@@ -158,11 +159,15 @@ impl fmt::Display for Diagnostic {
             Severity::Error => "error",
             Severity::Warning => "warning",
         };
-        write!(f, "{level}: {}", self.path)?;
-        if let Some(item) = &self.item {
-            write!(f, " ({item})")?;
+        write!(f, "{level}: ")?;
+        // The whole document needs no name.
+        match (self.path.0.is_empty(), &self.item) {
+            (false, Some(item)) => write!(f, "{} ({item}): ", self.path)?,
+            (false, None) => write!(f, "{}: ", self.path)?,
+            (true, Some(item)) => write!(f, "{item}: ")?,
+            (true, None) => {}
         }
-        write!(f, ": {}", self.message)?;
+        f.write_str(&self.message)?;
         if let Some(help) = &self.help {
             write!(f, "\n    help: {help}")?;
         }
@@ -205,7 +210,8 @@ pub fn render(diagnostics: &[Diagnostic], file: Option<&str>) -> String {
     for d in diagnostics {
         if let Some(file) = file {
             out.push_str(file);
-            out.push(':');
+            // `file:LINE:COL: error: ...`, or `file: error: ...`.
+            out.push_str(if d.location.is_some() { ":" } else { ": " });
         }
         out.push_str(&d.to_string());
         out.push('\n');

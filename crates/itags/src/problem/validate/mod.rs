@@ -45,8 +45,7 @@ pub(super) fn parse(text: &str, base: Option<&Path>) -> Result<Validated, Report
     let fail = |d: Diagnostic| Report {
         diagnostics: vec![d],
     };
-    let value: Value =
-        serde_json::from_str(text).map_err(|e| fail(json_error(JsonPath::root(), &e)))?;
+    let value: Value = serde_json::from_str(text).map_err(|e| fail(syntax_error(text, &e)))?;
     if let Some(d) = format_tag_problem(&value) {
         return Err(fail(located(d, text)));
     }
@@ -97,15 +96,37 @@ fn json_error(path: JsonPath, e: &serde_json::Error) -> Diagnostic {
         .to_string();
     let mut d = Diagnostic::error(path, message);
     if e.line() > 0 {
+        // serde_json counts a position before a line's first character as
+        // column 0; columns are counted from 1.
         d.location = Some(super::Location {
             line: e.line(),
-            column: e.column(),
+            column: e.column().max(1),
         });
     }
     if e.is_syntax() || e.is_eof() {
         d = d.help("fix the JSON syntax at this line and column");
     }
     d
+}
+
+/// A document that is not JSON at all, as a diagnostic that says what a
+/// problem file must be; a JSON syntax error as [`json_error`] gives it.
+fn syntax_error(text: &str, e: &serde_json::Error) -> Diagnostic {
+    const WHAT: &str = "a problem file is a JSON object, {\"format\": \"itags-problem/1\", ...} \
+                        (see docs/format.md)";
+    let start = text.trim_start();
+    if start.is_empty() {
+        return Diagnostic::error(JsonPath::root(), "the file is empty").help(WHAT);
+    }
+    let d = json_error(JsonPath::root(), e);
+    if start.starts_with(['{', '[']) {
+        return d;
+    }
+    Diagnostic {
+        message: format!("not JSON ({})", d.message),
+        ..d
+    }
+    .help(format!("{WHAT}; YAML, TOML and other formats are not read"))
 }
 
 fn error_path(p: &serde_path_to_error::Path) -> JsonPath {
