@@ -19,7 +19,6 @@ pub fn experiment(
 ) -> ExitCode {
     use itags::experiment::{run, Config, Record};
     use rayon::prelude::*;
-    use std::io::Write;
     let mut configs = suite.configs();
     for c in extra {
         match Config::parse(c) {
@@ -99,8 +98,7 @@ pub fn experiment(
             .filter_map(|&(i, config)| {
                 let (name, problem) = &problems[i];
                 let record = run(name, problem, config, limits, seed);
-                let line = serde_json::to_string(&record).expect("records serialise");
-                let written = writeln!(file.lock().expect("writers never panic"), "{line}");
+                let written = record.append_to(&mut *file.lock().expect("writers never panic"));
                 bar.inc(1);
                 written
                     .err()

@@ -535,7 +535,9 @@ fn generate_writes_valid_deterministic_problems() {
     // folder's synonym.
     let single = dir.join("single.json");
     let out = itags()
-        .args(["generate", "icra2021", "--seed", "7", "--robots", "6..8", "--tasks", "12", "-o"])
+        .args([
+            "generate", "icra2021", "--seed", "7", "--robots", "6..8", "--tasks", "12", "-o",
+        ])
         .arg(&single)
         .output()
         .unwrap();
@@ -629,7 +631,15 @@ fn experiment_writes_a_line_per_run_and_resumes() {
     let problems = dir.join("problems");
     let gen = itags()
         .args([
-            "generate", "icra2021", "--count", "2", "--robots", "6", "--tasks", "12..13", "--out-dir",
+            "generate",
+            "icra2021",
+            "--count",
+            "2",
+            "--robots",
+            "6",
+            "--tasks",
+            "12..13",
+            "--out-dir",
         ])
         .arg(&problems)
         .output()

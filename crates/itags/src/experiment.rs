@@ -178,6 +178,22 @@ pub struct Record {
     pub tasks_completed: u64,
 }
 
+impl Record {
+    /// Appends this record to a results file as one line, in one `write`
+    /// call: a signal or a kill leaves the line whole or absent, never torn
+    /// (a file opened for appending gets the whole line at its end).
+    pub fn append_to(&self, out: &mut impl std::io::Write) -> std::io::Result<()> {
+        let mut line = serde_json::to_string(self).expect("records serialise");
+        line.push('\n');
+        let written = out.write(line.as_bytes())?;
+        if written < line.len() {
+            // A short write (a full disk, say): the rest follows.
+            out.write_all(&line.as_bytes()[written..])?;
+        }
+        out.flush()
+    }
+}
+
 /// Limits every run of an experiment gets.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RunLimits {
@@ -489,6 +505,34 @@ fn fmt(v: f64) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A writer that keeps each `write` call's bytes apart.
+    #[derive(Default)]
+    struct Calls(Vec<Vec<u8>>);
+
+    impl std::io::Write for Calls {
+        fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+            self.0.push(buf.to_vec());
+            Ok(buf.len())
+        }
+        fn flush(&mut self) -> std::io::Result<()> {
+            Ok(())
+        }
+    }
+
+    #[test]
+    fn a_record_is_appended_as_one_whole_line_in_one_write() {
+        let r = record("itags-a0.5", "p-1", "solved", 3, 3);
+        let mut calls = Calls::default();
+        r.append_to(&mut calls).unwrap();
+        r.append_to(&mut calls).unwrap();
+        assert_eq!(calls.0.len(), 2, "one write per record");
+        let line = String::from_utf8(calls.0[0].clone()).unwrap();
+        assert_eq!(line.matches('\n').count(), 1);
+        assert!(line.ends_with('\n'));
+        let back: Record = serde_json::from_str(line.trim_end()).unwrap();
+        assert_eq!(back, r);
+    }
 
     fn record(config: &str, problem: &str, status: &str, allocated: u64, completed: u64) -> Record {
         Record {

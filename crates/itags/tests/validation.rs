@@ -658,11 +658,20 @@ fn text_that_is_not_a_problem_file_says_what_one_is() {
          {\"format\": \"itags-problem/1\", ...} (see docs/format.md)\n"
     );
     let yaml = render("name: x\nrobots: []\n");
-    assert!(yaml.starts_with("p.json:1:2: error: not JSON (expected ident)\n"), "{yaml}");
-    assert!(yaml.contains("YAML, TOML and other formats are not read"), "{yaml}");
+    assert!(
+        yaml.starts_with("p.json:1:2: error: not JSON (expected ident)\n"),
+        "{yaml}"
+    );
+    assert!(
+        yaml.contains("YAML, TOML and other formats are not read"),
+        "{yaml}"
+    );
     // JSON cut short: where, counted from column 1, and the JSON hint.
     let cut = render("{\"format\": \"itags-problem/1\",\n");
-    assert!(cut.starts_with("p.json:2:1: error: EOF while parsing"), "{cut}");
+    assert!(
+        cut.starts_with("p.json:2:1: error: EOF while parsing"),
+        "{cut}"
+    );
     assert!(cut.contains("fix the JSON syntax"), "{cut}");
     let missing = Problem::load(std::path::Path::new("/nonexistent/p.json"))
         .expect_err("no such file")
