@@ -363,9 +363,7 @@ fn write_and_load(file: &itags::problem::file::ProblemFile, tag: &str) -> Proble
 
 #[test]
 fn both_domains_use_the_robocup_scenario() {
-    let Some(path) = common::robocup_test_map() else {
-        return;
-    };
+    let path = common::robocup_test_map();
     let map = MapKind::Robocup(RobocupMapFile::load(&path, 1.0).unwrap());
     assert_eq!(
         map,
@@ -440,9 +438,7 @@ fn both_domains_use_the_robocup_scenario() {
 
 #[test]
 fn a_robocup_emergency_problem_solves_and_verifies() {
-    let Some(path) = common::robocup_test_map() else {
-        return;
-    };
+    let path = common::robocup_test_map();
     let params = Emergency {
         robots: 6..=6,
         tasks: 9..=10,

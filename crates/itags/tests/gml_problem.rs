@@ -26,9 +26,7 @@ fn problem_text(map: &std::path::Path, radius: f64) -> String {
 
 #[test]
 fn scenario_places_are_usable_and_ground_paths_stay_on_roads() {
-    let Some(map) = common::robocup_test_map() else {
-        return;
-    };
+    let map = common::robocup_test_map();
     let (problem, warnings) =
         Problem::parse(&problem_text(&map, 0.3), Some(std::path::Path::new("/")))
             .unwrap_or_else(|r| panic!("{}", r.render(None)));
@@ -91,9 +89,7 @@ fn scenario_places_are_usable_and_ground_paths_stay_on_roads() {
 
 #[test]
 fn a_missing_or_broken_map_file_is_an_error() {
-    let Some(map) = common::robocup_test_map() else {
-        return;
-    };
+    let map = common::robocup_test_map();
     let missing = map.with_file_name("no-such-map.gml");
     let report = Problem::parse(&problem_text(&missing, 0.3), None).unwrap_err();
     assert!(report

@@ -50,9 +50,7 @@ fn assert_place_on_road(map: &RobocupMap, name: &str, p: Point) {
 
 #[test]
 fn test_map_loads_and_matches_a_text_scan() {
-    let Some(path) = common::robocup_test_map() else {
-        return;
-    };
+    let path = common::robocup_test_map();
     let text = std::fs::read_to_string(&path).unwrap();
     let map = robocup::load(&path, 1.0).unwrap();
 
@@ -103,9 +101,7 @@ fn test_map_loads_and_matches_a_text_scan() {
 
 #[test]
 fn test_map_without_scenario_has_no_places() {
-    let Some(path) = common::robocup_test_map() else {
-        return;
-    };
+    let path = common::robocup_test_map();
     let text = std::fs::read_to_string(&path).unwrap();
     let map = robocup::parse(&text, None, 1.0).unwrap();
     assert!(map.places.is_empty());

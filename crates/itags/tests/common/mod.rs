@@ -2,23 +2,14 @@
 
 use std::path::PathBuf;
 
-/// The RoboCup Rescue test map in `shared/data` beside the checkout
-/// (canonical path), or None, with a message, when it is absent; under CI
-/// (`CI=true`) its absence is a failure.
+/// The RoboCup Rescue test map bundled in `examples/maps/robocup-test`
+/// (canonical path); a missing fixture fails the test.
 #[allow(dead_code)] // each test file uses what it needs
-pub fn robocup_test_map() -> Option<PathBuf> {
+pub fn robocup_test_map() -> PathBuf {
     let path =
-        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data/robocup/test/map.gml");
-    if path.exists() {
-        return Some(path.canonicalize().expect("an existing path"));
-    }
-    assert!(
-        std::env::var("CI").as_deref() != Ok("true"),
-        "the RoboCup test map {} is missing (required on CI)",
-        path.display()
-    );
-    eprintln!("skipping: RoboCup test map {} not found", path.display());
-    None
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../examples/maps/robocup-test/map.gml");
+    path.canonicalize()
+        .unwrap_or_else(|e| panic!("the RoboCup test map {}: {e}", path.display()))
 }
 
 /// A random valid problem: `robots` and `tasks` drawn from the ranges by a
