@@ -38,6 +38,7 @@ macro_rules! out_raw {
 mod common;
 mod experiment;
 mod generate;
+mod import;
 mod path;
 mod render;
 mod schedule;
@@ -199,6 +200,19 @@ enum Command {
         /// what is wrong with it).
         #[arg(long)]
         force: bool,
+    },
+    /// Read a problem written for another tool into an itags-problem/1
+    /// file: `mrta`, the multi-robot task allocation benchmark form (see
+    /// docs/domains.md). Exit status 0 when the problem is valid.
+    Import {
+        /// The source format.
+        #[arg(value_enum)]
+        format: import::ImportFormat,
+        /// The source file.
+        file: PathBuf,
+        /// Write the problem here instead of standard output.
+        #[arg(short, long)]
+        output: Option<PathBuf>,
     },
     /// Check a solution against its problem, with code of its own: every
     /// rule of a schedule, the paths against the map, traits, the makespan.
@@ -382,6 +396,11 @@ fn main() -> ExitCode {
             seed,
         ),
         Command::Generate(args) => generate::generate(&args),
+        Command::Import {
+            format,
+            file,
+            output,
+        } => import::import(format, &file, output.as_deref()),
         Command::Solve(args) => solve::solve(&args),
     }
 }

@@ -108,85 +108,47 @@ const END: &str = "end-depot";
 impl Mrta {
     /// The problem for `seed`; the same seed always gives the same problem.
     pub fn generate(&self, seed: u64) -> ProblemFile {
+        self.draw(seed)
+            .to_file(&format!("mrta-{seed}"), &self.description())
+    }
+
+    /// The instance for `seed`, in the benchmark's terms.
+    pub fn draw(&self, seed: u64) -> MrtaInstance {
         let mut rng = Pcg64Mcg::seed_from_u64(seed);
         let (n_robots, n_tasks) = sizes(&mut rng, &self.robots, &self.tasks);
         let (n_robots, n_skills) = (n_robots.max(1), self.skills.max(1));
         let mut grid = Grid::default();
         let depot = grid.point(&mut rng);
-        let skills = team_skills(&mut rng, n_robots, n_skills);
-        let mut tasks: Vec<TaskSpec> = (1..=n_tasks)
-            .map(|i| {
+        let robot_skills = team_skills(&mut rng, n_robots, n_skills);
+        let tasks: Vec<MrtaTask> = (0..n_tasks)
+            .map(|_| {
                 let at = grid.point(&mut rng);
                 let needs = nonempty_subset(&mut rng, n_skills);
                 let duration = rng.gen_range(50..=100) as f64;
-                let requires = needs.iter().map(|&s| (skill(s), 1.0)).collect();
-                TaskSpec {
-                    name: format!("task-{i}"),
-                    requires: Entries(requires),
+                MrtaTask {
+                    at,
+                    needs: needs.into_iter().map(|s| (s, 1.0)).collect(),
                     duration,
-                    from: PointSpec::At(at),
-                    to: None,
                 }
             })
             .collect();
-        let mut precedence = self.draw_precedence(seed, &tasks);
-        let mut places = vec![("depot".to_string(), depot)];
-        let mut traits: Vec<String> = (0..n_skills).map(skill).collect();
-        let robots: Vec<String> = (1..=n_robots).map(|k| format!("robot-{k}")).collect();
-        if self.return_depot {
-            places.push((END.to_string(), grid.point(&mut rng)));
-            let at_end: Vec<String> = robots.iter().map(|r| format!("at-end-{r}")).collect();
-            precedence.extend(tasks.iter().map(|t| (t.name.clone(), END.to_string())));
-            tasks.push(TaskSpec {
-                name: END.to_string(),
-                requires: Entries(at_end.iter().map(|t| (t.clone(), 1.0)).collect()),
-                duration: 0.0,
-                from: PointSpec::Place(END.to_string()),
-                to: None,
-            });
-            traits.extend(at_end);
-        }
-        let species = robots
-            .iter()
-            .zip(&skills)
-            .map(|(name, has)| self.robot_species(name, has))
-            .collect();
-        ProblemFile {
-            format: PROBLEM_FORMAT.to_string(),
-            name: format!("mrta-{seed}"),
-            description: Some(self.description(n_skills)),
-            traits,
-            map: MapSpec::Open,
-            places: Entries(places),
-            species,
-            robots: robots
-                .iter()
-                .map(|name| RobotSpec {
-                    name: name.clone(),
-                    species: name.clone(),
-                    at: PointSpec::Place("depot".to_string()),
-                })
+        let precedence = self.draw_precedence(seed, n_tasks);
+        let end_depot = self.return_depot.then(|| grid.point(&mut rng));
+        MrtaInstance {
+            skills: n_skills,
+            depot,
+            robot_skills: robot_skills
+                .into_iter()
+                .map(|has| has.into_iter().map(|s| (s, 1.0)).collect())
                 .collect(),
             tasks,
             precedence,
-            mutex: Vec::new(),
-            solver: None,
+            end_depot,
         }
-    }
-
-    /// The species of robot `name`, with the skills `has` (indices) and, for
-    /// a return to the depot, its own end trait.
-    fn robot_species(&self, name: &str, has: &[usize]) -> SpeciesSpec {
-        let mut traits: Vec<(String, f64)> = has.iter().map(|&s| (skill(s), 1.0)).collect();
-        if self.return_depot {
-            traits.push((format!("at-end-{name}"), 1.0));
-        }
-        let traits: Vec<(&str, f64)> = traits.iter().map(|(t, v)| (t.as_str(), *v)).collect();
-        species(name, SPEED, RADIUS, "ground", &traits)
     }
 
     /// What the problem is, in words.
-    fn description(&self, skills: usize) -> String {
+    fn description(&self) -> String {
         let end = if self.return_depot {
             "; the robots end at end-depot"
         } else {
@@ -194,15 +156,15 @@ impl Mrta {
         };
         format!(
             "Multi-robot task allocation benchmark (issue 13 form): robots with 0/1 vectors of \
-             {skills} skills, tasks needing nonempty sets of them, an open 100 x 100 grid, speed 1{end}"
+             {} skills, tasks needing nonempty sets of them, an open 100 x 100 grid, speed 1{end}",
+            self.skills.max(1)
         )
     }
 
-    /// [`Mrta::precedence`] pairs between `tasks`, from their own stream:
-    /// from a lower to a higher position of a random permutation, distinct,
-    /// in task order.
-    fn draw_precedence(&self, seed: u64, tasks: &[TaskSpec]) -> Vec<(String, String)> {
-        let n = tasks.len();
+    /// [`Mrta::precedence`] pairs between `n` tasks (indices), from their
+    /// own stream: from a lower to a higher position of a random
+    /// permutation, distinct, in task order.
+    fn draw_precedence(&self, seed: u64, n: usize) -> Vec<(usize, usize)> {
         let all = n * n.saturating_sub(1) / 2;
         let count = self.precedence.min(all);
         if count == 0 {
@@ -227,9 +189,117 @@ impl Mrta {
             .collect();
         pairs.sort_unstable();
         pairs
-            .into_iter()
-            .map(|(a, b)| (tasks[a].name.clone(), tasks[b].name.clone()))
-            .collect()
+    }
+}
+
+/// A benchmark instance in the benchmark's own terms: the generator draws
+/// one, `itags import mrta` reads one, and [`MrtaInstance::to_file`] makes
+/// either a problem.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MrtaInstance {
+    /// The number of skills S (traits `skill-1` to `skill-S`).
+    pub skills: usize,
+    /// Where every robot starts.
+    pub depot: Point,
+    /// Per robot `robot-k` (from 1), its skills (index from 0, amount).
+    pub robot_skills: Vec<Vec<(usize, f64)>>,
+    /// The tasks `task-i` (from 1).
+    pub tasks: Vec<MrtaTask>,
+    /// Precedence pairs of task indices (from 0): the first ends before the
+    /// second starts.
+    pub precedence: Vec<(usize, usize)>,
+    /// The second depot, where every robot must end (an `end-depot` task
+    /// after all others that the whole team attends), if any.
+    pub end_depot: Option<Point>,
+}
+
+/// One task of an [`MrtaInstance`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct MrtaTask {
+    /// Where it is done.
+    pub at: Point,
+    /// The skills it needs (index from 0, amount the coalition must hold).
+    pub needs: Vec<(usize, f64)>,
+    /// Seconds.
+    pub duration: f64,
+}
+
+impl MrtaInstance {
+    /// The problem: robots `robot-k` each of a species of its own (speed 1,
+    /// radius 0.5, space `ground`) at `depot`, tasks `task-i`, an open map.
+    pub fn to_file(&self, name: &str, description: &str) -> ProblemFile {
+        let mut tasks: Vec<TaskSpec> = self
+            .tasks
+            .iter()
+            .enumerate()
+            .map(|(i, t)| TaskSpec {
+                name: format!("task-{}", i + 1),
+                requires: Entries(t.needs.iter().map(|&(s, v)| (skill(s), v)).collect()),
+                duration: t.duration,
+                from: PointSpec::At(t.at),
+                to: None,
+            })
+            .collect();
+        let mut precedence: Vec<(String, String)> = self
+            .precedence
+            .iter()
+            .map(|&(a, b)| (tasks[a].name.clone(), tasks[b].name.clone()))
+            .collect();
+        let mut places = vec![("depot".to_string(), self.depot)];
+        let mut traits: Vec<String> = (0..self.skills).map(skill).collect();
+        let robots: Vec<String> = (1..=self.robot_skills.len())
+            .map(|k| format!("robot-{k}"))
+            .collect();
+        if let Some(end) = self.end_depot {
+            places.push((END.to_string(), end));
+            let at_end: Vec<String> = robots.iter().map(|r| format!("at-end-{r}")).collect();
+            precedence.extend(tasks.iter().map(|t| (t.name.clone(), END.to_string())));
+            tasks.push(TaskSpec {
+                name: END.to_string(),
+                requires: Entries(at_end.iter().map(|t| (t.clone(), 1.0)).collect()),
+                duration: 0.0,
+                from: PointSpec::Place(END.to_string()),
+                to: None,
+            });
+            traits.extend(at_end);
+        }
+        let species = robots
+            .iter()
+            .zip(&self.robot_skills)
+            .map(|(name, has)| self.robot_species(name, has))
+            .collect();
+        ProblemFile {
+            format: PROBLEM_FORMAT.to_string(),
+            name: name.to_string(),
+            description: Some(description.to_string()),
+            traits,
+            map: MapSpec::Open,
+            places: Entries(places),
+            species,
+            robots: robots
+                .iter()
+                .map(|name| RobotSpec {
+                    name: name.clone(),
+                    species: name.clone(),
+                    at: PointSpec::Place("depot".to_string()),
+                })
+                .collect(),
+            tasks,
+            precedence,
+            mutex: Vec::new(),
+            solver: None,
+        }
+    }
+
+    /// The species of robot `name`, with the skills `has` and, for a return
+    /// to the depot, its own end trait.
+    fn robot_species(&self, name: &str, has: &[(usize, f64)]) -> SpeciesSpec {
+        let mut traits: Vec<(String, f64)> = has.iter().map(|&(s, v)| (skill(s), v)).collect();
+        if self.end_depot.is_some() {
+            traits.push((format!("at-end-{name}"), 1.0));
+        }
+        let traits: Vec<(&str, f64)> = traits.iter().map(|(t, v)| (t.as_str(), *v)).collect();
+        species(name, SPEED, RADIUS, "ground", &traits)
     }
 }
 
