@@ -136,7 +136,7 @@ fn robocup_layout(
     radius: f64,
 ) -> Layout {
     let roofs = roof_count(units);
-    let scenario = Scenario::of(file.map());
+    let scenario = Scenario::of(file.map(), radius);
     // Sample just what the scenario lacks.
     let lacking = units
         .iter()
@@ -303,9 +303,17 @@ struct Scenario {
 }
 
 impl Scenario {
-    fn of(map: &RobocupMap) -> Scenario {
+    /// The scenario's places where a ground robot of `radius` can stand
+    /// (its disc clear of every building); the others are left out, so
+    /// that sites are sampled in their stead.
+    fn of(map: &RobocupMap, radius: f64) -> Scenario {
         let mut s = Scenario::default();
-        for (name, _) in &map.places {
+        let clear = |p: Point| {
+            map.buildings.iter().all(|b| {
+                !ring_contains(&b.polygon, p) && ring_boundary_distance(&b.polygon, p) >= radius
+            })
+        };
+        for (name, _) in map.places.iter().filter(|(_, p)| clear(*p)) {
             let kind = name.rsplit_once('-').map_or(name.as_str(), |(k, _)| k);
             let list = match kind {
                 "refuge" => &mut s.refuges,
