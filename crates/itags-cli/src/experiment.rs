@@ -17,7 +17,7 @@ pub fn experiment(
     jobs: usize,
     seed: u64,
 ) -> ExitCode {
-    use itags::experiment::{run, Config, Record};
+    use itags::experiment::{run, Config, Prior};
     use rayon::prelude::*;
     let mut configs = suite.configs();
     for c in extra {
@@ -37,6 +37,9 @@ pub fn experiment(
         Err(e) => return fail(format!("cannot read {}: {e}", dir.display())),
     };
     files.sort();
+    if files.is_empty() {
+        return fail(format!("no problem files (*.json) in {}", dir.display()));
+    }
     let mut problems = Vec::new();
     for f in &files {
         match load(f) {
@@ -50,23 +53,42 @@ pub fn experiment(
             None => return fail(format!("{} is not a valid problem", f.display())),
         }
     }
-    // Runs already recorded are skipped.
-    let done: std::collections::BTreeSet<(String, String)> = std::fs::read_to_string(out)
-        .unwrap_or_default()
-        .lines()
-        .filter_map(|l| serde_json::from_str::<Record>(l).ok())
-        .map(|r| (r.problem, r.config))
-        .collect();
-    let runs: Vec<(usize, &Config)> = (0..problems.len())
-        .flat_map(|i| configs.iter().map(move |c| (i, c)))
-        .filter(|(i, c)| !done.contains(&(problems[*i].0.clone(), c.name.clone())))
-        .collect();
+    let records = match resume(out) {
+        Ok(r) => r,
+        Err(e) => return fail(e),
+    };
+    // A run is skipped when the file has it with the same options; one with
+    // other options is not silently mixed in.
+    let mut runs: Vec<(usize, &Config)> = Vec::new();
+    let mut differ: Vec<String> = Vec::new();
+    let mut done = 0;
+    for (i, (name, problem)) in problems.iter().enumerate() {
+        for c in &configs {
+            let options = itags::experiment::solve_options(problem, c, limits, seed);
+            match itags::experiment::prior(&records, name, c, &options) {
+                Prior::New => runs.push((i, c)),
+                Prior::Done => done += 1,
+                Prior::Differs(what) => {
+                    differ.push(format!("{name} {}: {}", c.name, what.join(", ")))
+                }
+            }
+        }
+    }
+    if let Some(first) = differ.first() {
+        return usage(&format!(
+            "{} runs in {} ran with other options ({first}{}); write to another results file (-o), \
+             or remove those records to run them again",
+            differ.len(),
+            out.display(),
+            if differ.len() > 1 { ", ..." } else { "" }
+        ));
+    }
     say!(
         "{} problems x {} configurations: {} runs to do, {} already in {}",
         problems.len(),
         configs.len(),
         runs.len(),
-        done.len(),
+        done,
         out.display()
     );
     let file = match std::fs::OpenOptions::new()
@@ -126,27 +148,25 @@ pub fn report(
         Ok(t) => t,
         Err(e) => return fail(format!("cannot read {}: {e}", results.display())),
     };
-    let mut records = Vec::new();
-    for (i, line) in text
-        .lines()
-        .enumerate()
-        .filter(|(_, l)| !l.trim().is_empty())
-    {
-        match serde_json::from_str::<itags::experiment::Record>(line) {
-            Ok(r) => records.push(r),
-            Err(e) => {
-                return fail(format!(
-                    "{}:{}: not a result record: {e}",
-                    results.display(),
-                    i + 1
-                ))
-            }
-        }
+    let read = itags::experiment::read_results(&text);
+    for (line, _, why) in &read.damaged {
+        say!(
+            "{}:{line}: warning: not a result record ({why}); skipped",
+            results.display()
+        );
+    }
+    let records = read.records;
+    if records.is_empty() {
+        return fail(format!("{} holds no result records", results.display()));
     }
     if !records.iter().any(|r| r.config == baseline) {
-        return fail(format!(
-            "no run of the baseline configuration \"{baseline}\" in {}",
-            results.display()
+        let mut have: Vec<&str> = records.iter().map(|r| r.config.as_str()).collect();
+        have.sort_unstable();
+        have.dedup();
+        return usage(&format!(
+            "no run of the baseline configuration \"{baseline}\" in {}; it has {}: choose one with --baseline",
+            results.display(),
+            have.join(", ")
         ));
     }
     let text = itags::experiment::report(&records, baseline);
@@ -172,4 +192,57 @@ pub fn report(
         say!("wrote {} files to {}", written.len(), dir.display());
     }
     ExitCode::from(EXIT_OK)
+}
+
+/// The records of the results file `out` (none when it does not exist). A
+/// damaged last line (a run cut short as it wrote) is moved to
+/// `out.damaged`, with a warning, so that its run is done again; other
+/// damaged lines are reported and skipped.
+fn resume(out: &std::path::Path) -> Result<Vec<itags::experiment::Record>, String> {
+    let text = match std::fs::read_to_string(out) {
+        Ok(t) => t,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Vec::new()),
+        Err(e) => return Err(format!("cannot read {}: {e}", out.display())),
+    };
+    let results = itags::experiment::read_results(&text);
+    for (line, _, why) in &results.damaged {
+        say!(
+            "{}:{line}: warning: not a result record ({why}); skipped",
+            out.display()
+        );
+    }
+    let mut keep = text[..results.whole].to_string();
+    if results.whole < text.len() {
+        let mut aside = out.as_os_str().to_owned();
+        aside.push(".damaged");
+        let aside = std::path::PathBuf::from(aside);
+        let mut torn = text[results.whole..].to_string();
+        if !torn.ends_with('\n') {
+            torn.push('\n');
+        }
+        append(&aside, &torn)?;
+        say!(
+            "{}: warning: its last line was cut short; moved it to {}, and its run is done again",
+            out.display(),
+            aside.display()
+        );
+    }
+    if !keep.is_empty() && !keep.ends_with('\n') {
+        keep.push('\n');
+    }
+    if keep != text {
+        std::fs::write(out, &keep).map_err(|e| format!("cannot write {}: {e}", out.display()))?;
+    }
+    Ok(results.records)
+}
+
+/// Appends `text` to `path` (created if missing).
+fn append(path: &std::path::Path, text: &str) -> Result<(), String> {
+    use std::io::Write;
+    std::fs::OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(path)
+        .and_then(|mut f| f.write_all(text.as_bytes()))
+        .map_err(|e| format!("cannot write {}: {e}", path.display()))
 }

@@ -698,8 +698,8 @@ fn experiment_writes_a_line_per_run_and_resumes() {
         std::fs::read_to_string(&results).unwrap().lines().count(),
         6
     );
-    // The alpha suite adds alpha 0, 0.75 and 1 (0.25 and 0.5 are there);
-    // with a 1 s limit, pure NSQ may not finish: solved or limit, nothing else.
+    // Records carry their options: resuming with another time limit is
+    // refused, naming what differs, and the file is left as it was.
     let out = itags()
         .args(["experiment", "alpha", "--problems"])
         .arg(&problems)
@@ -708,18 +708,47 @@ fn experiment_writes_a_line_per_run_and_resumes() {
         .args(["--time-limit", "1"])
         .output()
         .unwrap();
-    assert!(String::from_utf8_lossy(&out.stderr).contains("6 runs to do"));
+    assert_eq!(out.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains("4 runs in") && stderr.contains("time_limit 30.0 (now 1.0)"),
+        "{stderr}"
+    );
+    assert_eq!(read_records(&results).len(), 6);
+    let record = &read_records(&results)[0];
+    assert_eq!(record["options"]["planner"], "visibility");
+    assert_eq!(record["options"]["seed"], 0);
+    assert_eq!(record["options"]["version"], env!("CARGO_PKG_VERSION"));
+    // A run cut short as it wrote its record: the torn line is set aside in
+    // results.jsonl.damaged and its run done again.
+    let whole = std::fs::read_to_string(&results).unwrap();
+    let mut lines: Vec<&str> = whole.lines().collect();
+    let torn = lines.pop().unwrap();
+    let cut = format!("{}\n{}", lines.join("\n"), &torn[..torn.len() / 2]);
+    std::fs::write(&results, &cut).unwrap();
+    let out = run(&[
+        "--config",
+        "itags:0.25",
+        "--config",
+        "itags:0",
+        "--config",
+        "itags:0.75",
+    ]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    assert!(
+        stderr.contains("5 runs to do") && stderr.contains("cut short"),
+        "{stderr}"
+    );
+    let aside = std::fs::read_to_string(dir.join("results.jsonl.damaged")).unwrap();
+    assert_eq!(aside, format!("{}\n", &torn[..torn.len() / 2]));
     let lines: Vec<serde_json::Value> = read_records(&results);
-    assert_eq!(lines.len(), 12);
-    for l in &lines {
-        match l["config"].as_str().unwrap() {
-            "itags-a1" => assert!(l["status"] == "solved" || l["status"] == "limit", "{l}"),
-            _ => assert_eq!(l["status"], "solved", "{l}"),
-        }
-    }
+    assert_eq!(lines.len(), 10);
+    assert!(lines.iter().all(|l| l["status"] == "solved"), "{lines:?}");
     // The report has a row per configuration in each table.
     let out = itags().arg("report").arg(&results).output().unwrap();
     let text = String::from_utf8(out.stdout).unwrap();
+    let text_before_damage = text.clone();
     assert!(out.status.success(), "{text}");
     assert!(
         text.contains("| itags-a0.5 | 2 | 100.0 |")
@@ -757,7 +786,32 @@ fn experiment_writes_a_line_per_run_and_resumes() {
         .args(["--baseline", "nope"])
         .output()
         .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains("it has itags-a0, itags-a0.25, itags-a0.5, itags-a0.75, sequential"),
+        "{stderr}"
+    );
+    // A damaged line in the middle is reported and skipped.
+    let text = std::fs::read_to_string(&results).unwrap();
+    std::fs::write(&results, format!("{{\"torn\n{text}")).unwrap();
+    let out = itags().arg("report").arg(&results).output().unwrap();
+    assert!(out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr)
+        .contains("results.jsonl:1: warning: not a result record"));
+    assert_eq!(String::from_utf8(out.stdout).unwrap(), text_before_damage);
+    // An empty problem folder is an error.
+    let empty = dir.join("empty");
+    std::fs::create_dir_all(&empty).unwrap();
+    let out = itags()
+        .args(["experiment", "alpha", "--problems"])
+        .arg(&empty)
+        .args(["-o"])
+        .arg(dir.join("none.jsonl"))
+        .output()
+        .unwrap();
     assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("no problem files"));
     std::fs::remove_dir_all(&dir).ok();
 }
 
