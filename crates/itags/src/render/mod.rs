@@ -12,6 +12,7 @@
 use std::fmt::Write;
 
 pub(crate) mod chart;
+pub mod palette;
 #[cfg(feature = "png")]
 mod png;
 #[cfg(feature = "png")]
@@ -20,15 +21,11 @@ pub use png::{png, Png, PngError, Rasteriser};
 use crate::geometry::{Point, Rect};
 use crate::problem::{Map, PolygonMap, Problem};
 use crate::solution::SolutionFile;
+use palette::colour;
 
 const MAP_WIDTH: f64 = 800.0;
 const MARGIN: f64 = 20.0;
 const ROW: f64 = 22.0;
-
-/// A distinct colour per index (golden-angle hues).
-fn colour(i: usize) -> String {
-    format!("hsl({:.0}, 70%, 42%)", (i as f64 * 137.508) % 360.0)
-}
 
 fn escape(s: &str) -> String {
     s.replace('&', "&amp;")
