@@ -267,17 +267,29 @@ fn solved_of<'r>(records: &'r [Record], config: &'r str) -> impl Iterator<Item =
     runs_of(records, config).filter(|r| r.status == Status::Solved)
 }
 
-/// Per solved run of `config`, value / baseline value - 1 on the same
-/// problem, where the baseline solved it too (the paper's Fig. 4 and 5).
+/// Per solved run of `config`, value / baseline value on the same problem,
+/// where the baseline solved it too.
 fn ratios(records: &[Record], config: &str, baseline: &str, value: Metric) -> Vec<f64> {
     solved_of(records, config)
         .filter_map(|r| {
             let b = solved_of(records, baseline).find(|b| b.problem == r.problem)?;
             let (v, bv) = (value(r), value(b));
-            (bv > 0.0 && v.is_finite()).then(|| v / bv - 1.0)
+            (bv > 0.0 && v.is_finite()).then(|| v / bv)
         })
         .collect()
 }
+
+/// The ratios less 1 (the paper's Fig. 4 and 5: 0 is the baseline).
+fn ratios_less_one(records: &[Record], config: &str, baseline: &str, value: Metric) -> Vec<f64> {
+    ratios(records, config, baseline, value)
+        .into_iter()
+        .map(|r| r - 1.0)
+        .collect()
+}
+
+/// The metrics whose figures have a log axis: run times, whose ratios
+/// span orders of magnitude.
+const LOG_AXIS: &[&str] = &["seconds", "seconds without motion"];
 
 /// Per run of `config`, the percentage of its problem's tasks that `count`
 /// counts (allocated, or completed).
@@ -382,7 +394,7 @@ pub fn report(records: &[Record], baseline: &str) -> String {
             } else {
                 values.iter().sum::<f64>() / values.len() as f64
             };
-            let ratios = ratios(records, c, baseline, *value);
+            let ratios = ratios_less_one(records, c, baseline, *value);
             let vs = if ratios.is_empty() {
                 "-".to_string()
             } else {
@@ -413,7 +425,8 @@ pub struct Figure {
 
 /// The report's figures: solved % per configuration, tasks completed per
 /// run, and per metric a box plot over problems of value / baseline - 1 (the
-/// paper's Fig. 4 and 5).
+/// paper's Fig. 4 and 5); for run times, whose ratios span orders of
+/// magnitude, of value / baseline on a log axis.
 ///
 /// ```
 /// use itags::experiment::{figures, Record};
@@ -430,7 +443,7 @@ pub struct Figure {
 /// assert_eq!(names[..3], ["solved", "tasks-completed", "makespan"]);
 /// ```
 pub fn figures(records: &[Record], baseline: &str) -> Vec<Figure> {
-    use crate::render::chart::{bar_chart, box_plot, Series};
+    use crate::render::chart::{bar_chart, box_plot, log_box_plot, Series};
     let configs = configs_of(records);
     let series = |f: &dyn Fn(&str) -> Vec<f64>| -> Vec<Series> {
         configs
@@ -460,17 +473,27 @@ pub fn figures(records: &[Record], baseline: &str) -> Vec<Figure> {
         },
     ];
     for (name, value) in METRICS {
+        let title = format!("{name} relative to {baseline}");
+        let svg = if LOG_AXIS.contains(name) {
+            log_box_plot(
+                &title,
+                &format!("{name} / {baseline}"),
+                &series(&|c| ratios(records, c, baseline, *value)),
+            )
+        } else {
+            box_plot(
+                &title,
+                &format!("{name} / {baseline} - 1"),
+                &series(&|c| ratios_less_one(records, c, baseline, *value)),
+            )
+        };
         out.push(Figure {
             name: name
                 .split(|c: char| !c.is_alphanumeric())
                 .filter(|w| !w.is_empty())
                 .collect::<Vec<_>>()
                 .join("-"),
-            svg: box_plot(
-                &format!("{name} relative to {baseline}"),
-                &format!("{name} / {baseline} - 1"),
-                &series(&|c| ratios(records, c, baseline, *value)),
-            ),
+            svg,
         });
     }
     out

@@ -15,6 +15,8 @@ pub(crate) mod chart;
 pub mod palette;
 #[cfg(feature = "png")]
 mod png;
+pub mod text;
+pub mod ticks;
 #[cfg(feature = "png")]
 pub use png::{png, Png, PngError, Rasteriser};
 
@@ -22,17 +24,11 @@ use crate::geometry::{Point, Rect};
 use crate::problem::{Map, PolygonMap, Problem};
 use crate::solution::SolutionFile;
 use palette::colour;
+use text::escape;
 
 const MAP_WIDTH: f64 = 800.0;
 const MARGIN: f64 = 20.0;
 const ROW: f64 = 22.0;
-
-fn escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
-}
 
 /// The picture of `problem`, with `solution`'s paths and Gantt chart when
 /// given.
@@ -319,7 +315,7 @@ fn gantt(out: &mut String, problem: &Problem, s: &SolutionFile, top: f64) {
         }
     }
     let bottom = top + 24.0 + ROW * problem.robots().len() as f64;
-    for tick in chart::ticks(0.0, makespan, 8)
+    for tick in ticks::ticks(0.0, makespan, 8)
         .into_iter()
         .filter(|&v| v <= makespan)
     {
