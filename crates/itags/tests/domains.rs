@@ -106,9 +106,11 @@ fn render_draws_every_obstacle_robot_task_and_leg() {
     let itags::problem::Map::Polygons(m) = p.map() else {
         panic!()
     };
-    assert_eq!(count("<polygon "), m.obstacles.len() + m.regions.len());
-    // A disc per robot start and a dot per named place.
-    assert_eq!(count("<circle "), p.robots().len() + p.places().len());
+    assert_eq!(count(r#"<polygon class="obstacle""#), m.obstacles.len());
+    assert_eq!(count(r#"<polygon class="region""#), m.regions.len());
+    // A marker per robot start and a dot per named place.
+    assert_eq!(count(r#"class="robot-start""#), p.robots().len());
+    assert_eq!(count(r#"class="place""#), p.places().len());
     assert_eq!(count("<title>task "), p.tasks().len());
     let legs: usize = outcome
         .solution
@@ -126,7 +128,7 @@ fn render_draws_every_obstacle_robot_task_and_leg() {
         .flatten()
         .map(|t| t.coalition.len())
         .sum();
-    assert_eq!(count("height=\"14\""), members);
+    assert_eq!(count(r#"class="task-bar""#), members);
     assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
     // Without a solution: no paths, no chart.
     let plain = itags::render::svg(&p, None);

@@ -1,20 +1,29 @@
 //! Pictures of problems and solutions as SVG: the map (bounds, regions and
-//! obstacles per space), robot starts, task sites and, with a solution, each
-//! robot's paths in its own colour and a Gantt chart (a row per robot:
-//! travel and task bars, the makespan line).
+//! obstacles per space), robot starts (a colour per robot, a shape per
+//! species), task sites, places, and the names of all of them placed so
+//! that none covers another; a legend; and, with a solution, each robot's
+//! paths in its colour and a Gantt chart (a row per robot: travel and task
+//! bars with the tasks' names, the makespan line).
 //!
 //! ```
 //! let (p, _) = itags::problem::Problem::load(std::path::Path::new("../../examples/small.json")).unwrap();
 //! let svg = itags::render::svg(&p, None);
-//! assert!(svg.starts_with("<svg") && svg.contains("town-hall"));
+//! assert!(svg.starts_with("<svg") && svg.contains("<title>town-hall (blocks ground)</title>"));
+//! // Robots, tasks and places are named in text.
+//! assert!(svg.contains(">ft-1</text>") && svg.contains(">fire-north</text>") && svg.contains(">depot</text>"));
 //! ```
 
 use std::fmt::Write;
 
 pub(crate) mod chart;
+mod gantt;
+pub mod labels;
+mod legend;
+mod names;
 pub mod palette;
 #[cfg(feature = "png")]
 mod png;
+pub mod shapes;
 pub mod text;
 pub mod ticks;
 #[cfg(feature = "png")]
@@ -28,7 +37,11 @@ use text::escape;
 
 const MAP_WIDTH: f64 = 800.0;
 const MARGIN: f64 = 20.0;
-const ROW: f64 = 22.0;
+/// Room between the map, the legend and the chart.
+const SPACING: f64 = 10.0;
+/// The halo behind names drawn over the map and beside bars, so they read
+/// on any background.
+const STYLE: &str = "<style>.label, .outside { stroke: #ffffff; stroke-width: 3px; stroke-linejoin: round; stroke-opacity: 0.85; paint-order: stroke; }</style>";
 
 /// The picture of `problem`, with `solution`'s paths and Gantt chart when
 /// given.
@@ -40,22 +53,36 @@ pub fn svg(problem: &Problem, solution: Option<&SolutionFile>) -> String {
     let view = view(problem, solution, bounds);
     let scale = MAP_WIDTH / view.width().max(1e-9);
     let map_height = view.height() * scale;
+    let area = Rect {
+        min: Point::new(MARGIN, MARGIN),
+        max: Point::new(MARGIN + view.width() * scale, MARGIN + map_height),
+    };
     let frame = Frame { view, scale };
+    let legend_top = MARGIN + map_height + SPACING;
+    let (legend, legend_height) = legend::legend(
+        problem,
+        solution.is_some(),
+        MARGIN,
+        MARGIN + MAP_WIDTH,
+        legend_top,
+    );
+    let chart_top = legend_top + legend_height + SPACING;
+    let height = chart_top + solution.map_or(MARGIN - SPACING, |_| gantt::height(problem));
 
     let mut out = String::new();
-    header(&mut out, problem, solution, &frame, map_height);
+    header(&mut out, problem, &frame, map_height, height);
     if let Some(m) = geometry {
         map(&mut out, problem, &frame, m);
     }
-    // Paths under the markers.
+    // Paths under the markers, names over everything.
     if let Some(s) = solution {
         paths(&mut out, problem, &frame, s);
     }
-    task_sites(&mut out, problem, &frame);
-    robot_starts(&mut out, problem, &frame);
-    places(&mut out, problem, &frame);
+    markers(&mut out, problem, &frame);
+    names::names(&mut out, problem, solution, &frame, area);
+    out.push_str(&legend);
     if let Some(s) = solution {
-        gantt(&mut out, problem, s, map_height + 2.0 * MARGIN);
+        gantt::gantt(&mut out, problem, s, chart_top);
     }
     out.push_str("</svg>\n");
     out
@@ -100,6 +127,11 @@ impl Frame {
         MARGIN + (self.view.max.y - p.y) * self.scale
     }
 
+    /// Where `p` lands in the picture.
+    fn at(&self, p: Point) -> Point {
+        Point::new(self.x(p), self.y(p))
+    }
+
     /// The points of `pts` as an SVG `points` list.
     fn ring(&self, pts: &[Point]) -> String {
         pts.iter()
@@ -109,25 +141,16 @@ impl Frame {
     }
 }
 
-/// The opening tag, title, background and map area.
-fn header(
-    out: &mut String,
-    problem: &Problem,
-    solution: Option<&SolutionFile>,
-    frame: &Frame,
-    map_height: f64,
-) {
-    let robots = problem.robots().len();
-    let gantt_height = solution.map_or(0.0, |_| 60.0 + ROW * robots as f64);
-    let (width, height) = (
-        MAP_WIDTH + 2.0 * MARGIN,
-        map_height + 2.0 * MARGIN + gantt_height,
-    );
+/// The opening tag, title, style, background and map area.
+fn header(out: &mut String, problem: &Problem, frame: &Frame, map_height: f64, height: f64) {
+    let width = MAP_WIDTH + 2.0 * MARGIN;
     let _ = writeln!(
         out,
         r#"<svg xmlns="http://www.w3.org/2000/svg" width="{width:.0}" height="{height:.0}" viewBox="0 0 {width:.0} {height:.0}" font-family="sans-serif" font-size="10">"#
     );
     let _ = writeln!(out, r#"<title>{}</title>"#, escape(problem.name()));
+    out.push_str(STYLE);
+    out.push('\n');
     let _ = writeln!(
         out,
         r##"<rect width="100%" height="100%" fill="#ffffff"/>"##
@@ -144,7 +167,7 @@ fn map(out: &mut String, problem: &Problem, frame: &Frame, m: &PolygonMap) {
     for r in &m.regions {
         let _ = writeln!(
             out,
-            r##"<polygon points="{}" fill="#dcdcdc" stroke="#c8c8c8" stroke-width="0.5"/>"##,
+            r##"<polygon class="region" points="{}" fill="#dcdcdc" stroke="#c8c8c8" stroke-width="0.5"/>"##,
             frame.ring(&r.polygon)
         );
     }
@@ -162,7 +185,7 @@ fn map(out: &mut String, problem: &Problem, frame: &Frame, m: &PolygonMap) {
             .collect();
         let _ = writeln!(
             out,
-            r##"<polygon points="{}" fill="{fill}" stroke="#333" stroke-width="0.5"><title>{} (blocks {})</title></polygon>"##,
+            r##"<polygon class="obstacle" points="{}" fill="{fill}" stroke="#333" stroke-width="0.5"><title>{} (blocks {})</title></polygon>"##,
             frame.ring(&o.polygon),
             escape(&name),
             escape(&spaces.join(", "))
@@ -201,8 +224,10 @@ fn paths(out: &mut String, problem: &Problem, frame: &Frame, s: &SolutionFile) {
     }
 }
 
-/// A marker per task at its start, with a line to its end if it moves.
-fn task_sites(out: &mut String, problem: &Problem, frame: &Frame) {
+/// The markers: a square per task at its start (with a dotted line to its
+/// end if it moves), a dot per place shown, a marker per robot start in the
+/// robot's colour and its species' shape.
+fn markers(out: &mut String, problem: &Problem, frame: &Frame) {
     for t in problem.tasks() {
         let (a, b) = (problem.point(t.from.point), problem.point(t.to.point));
         if a != b {
@@ -217,122 +242,29 @@ fn task_sites(out: &mut String, problem: &Problem, frame: &Frame) {
         }
         let _ = writeln!(
             out,
-            r##"<rect x="{:.2}" y="{:.2}" width="7" height="7" fill="#e08000" stroke="#603000"><title>task {}</title></rect>"##,
-            frame.x(a) - 3.5,
-            frame.y(a) - 3.5,
-            escape(&t.name)
+            r#"<g class="task-site"><title>task {}</title>{}</g>"#,
+            escape(&t.name),
+            shapes::task_marker(frame.x(a), frame.y(a), 7.0)
         );
     }
-}
-
-/// A marker per robot at its start, in the robot's colour.
-fn robot_starts(out: &mut String, problem: &Problem, frame: &Frame) {
+    for pl in names::shown_places(problem) {
+        let p = problem.point(pl.point);
+        let _ = writeln!(
+            out,
+            r##"<circle class="place" cx="{:.2}" cy="{:.2}" r="2" fill="#222"><title>{}</title></circle>"##,
+            frame.x(p),
+            frame.y(p),
+            escape(&pl.name)
+        );
+    }
     for (i, r) in problem.robots().iter().enumerate() {
         let p = problem.point(r.at.point);
         let _ = writeln!(
             out,
-            r##"<circle cx="{:.2}" cy="{:.2}" r="4" fill="{}" stroke="#000" stroke-width="0.5"><title>robot {} ({})</title></circle>"##,
-            frame.x(p),
-            frame.y(p),
-            colour(i),
+            r#"<g class="robot-start"><title>robot {} ({})</title>{}</g>"#,
             escape(&r.name),
-            escape(&problem.species()[r.species.index()].name)
+            escape(&problem.species()[r.species.index()].name),
+            shapes::robot_marker(r.species.index(), frame.x(p), frame.y(p), 4.5, colour(i))
         );
     }
-}
-
-/// A dot and label per place (a map's own places only when there are few).
-fn places(out: &mut String, problem: &Problem, frame: &Frame) {
-    for pl in problem
-        .places()
-        .iter()
-        .filter(|pl| !pl.from_map || problem.places().len() < 40)
-    {
-        let p = problem.point(pl.point);
-        // Labels near the right edge end at their place instead of starting there.
-        let (dx, anchor) = if frame.x(p) > MARGIN + MAP_WIDTH - 90.0 {
-            (-5.0, "end")
-        } else {
-            (5.0, "start")
-        };
-        let _ = writeln!(
-            out,
-            r##"<circle cx="{:.2}" cy="{:.2}" r="2" fill="#222"/><text x="{:.2}" y="{:.2}" fill="#222" text-anchor="{anchor}">{}</text>"##,
-            frame.x(p),
-            frame.y(p),
-            frame.x(p) + dx,
-            frame.y(p) - 5.0,
-            escape(&pl.name)
-        );
-    }
-}
-
-/// A row per robot below the map: thin bars for travel, thick for tasks.
-fn gantt(out: &mut String, problem: &Problem, s: &SolutionFile, top: f64) {
-    let makespan = s.makespan.unwrap_or(0.0).max(1e-9);
-    let (left, width) = (MARGIN + 90.0, MAP_WIDTH - 90.0);
-    let t = |time: f64| left + time / makespan * width;
-    let _ = writeln!(
-        out,
-        r##"<text x="{MARGIN}" y="{:.1}" font-weight="bold">schedule (makespan {makespan:.1} s)</text>"##,
-        top + 12.0
-    );
-    let tasks: std::collections::BTreeMap<&str, (f64, f64)> = s
-        .tasks
-        .iter()
-        .flatten()
-        .map(|p| (p.name.as_str(), (p.start, p.end)))
-        .collect();
-    for (row, r) in problem.robots().iter().enumerate() {
-        let y = top + 24.0 + ROW * row as f64;
-        let _ = writeln!(
-            out,
-            r#"<text x="{MARGIN}" y="{:.1}">{}</text>"#,
-            y + 12.0,
-            escape(&r.name)
-        );
-        let plan = s.robots.iter().flatten().find(|p| p.name == r.name);
-        for leg in plan.map(|p| p.legs.as_slice()).unwrap_or(&[]) {
-            let _ = writeln!(
-                out,
-                r#"<rect x="{:.2}" y="{:.1}" width="{:.2}" height="4" fill="{}" opacity="0.5"/>"#,
-                t(leg.depart),
-                y + 7.0,
-                (t(leg.arrive) - t(leg.depart)).max(0.5),
-                colour(row)
-            );
-            if let Some(&(start, end)) = tasks.get(leg.to_task.as_str()) {
-                let _ = writeln!(
-                    out,
-                    r##"<rect x="{:.2}" y="{:.1}" width="{:.2}" height="14" fill="{}" stroke="#000" stroke-width="0.3"><title>{} {start:.1}-{end:.1} s</title></rect>"##,
-                    t(start),
-                    y + 2.0,
-                    (t(end) - t(start)).max(0.5),
-                    colour(row),
-                    escape(&leg.to_task)
-                );
-            }
-        }
-    }
-    let bottom = top + 24.0 + ROW * problem.robots().len() as f64;
-    for tick in ticks::ticks(0.0, makespan, 8)
-        .into_iter()
-        .filter(|&v| v <= makespan)
-    {
-        let _ = writeln!(
-            out,
-            r##"<line x1="{x:.2}" y1="{:.1}" x2="{x:.2}" y2="{:.1}" stroke="#bbb" stroke-width="0.5"/><text x="{x:.2}" y="{:.1}" text-anchor="middle" fill="#444">{tick} s</text>"##,
-            top + 18.0,
-            bottom + 3.0,
-            bottom + 14.0,
-            x = t(tick)
-        );
-    }
-    let _ = writeln!(
-        out,
-        r##"<line x1="{:.2}" y1="{:.1}" x2="{:.2}" y2="{bottom:.1}" stroke="#c00" stroke-width="1"/>"##,
-        t(makespan),
-        top + 18.0,
-        t(makespan)
-    );
 }

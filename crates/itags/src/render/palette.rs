@@ -9,7 +9,8 @@
 //! the map's background, road and obstacle greys and the task orange. The
 //! closest pair differs by 17 CIEDE2000 units; for comparison Kelly's 20
 //! colours of maximum contrast reach 10, and Tableau 20 reaches 12. Robots
-//! past the 24th repeat colours.
+//! past the 24th repeat colours, so the picture also names them beside
+//! their paths.
 //!
 //! ```
 //! use itags::render::palette::{colour, PALETTE};

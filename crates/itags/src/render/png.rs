@@ -169,7 +169,8 @@ mod tests {
         // The map spans [0, 100]^2 and is drawn 800 units wide after a
         // 20-unit margin: scale 8, so map (x, y) is at SVG (20 + 8x,
         // 20 + 8(100 - y)). The building [40, 60]^2 covers SVG x and y from
-        // 340 to 500; at scale 0.5 the PNG is 420 x 420 pixels.
+        // 340 to 500. Under the map: 10 units, the legend's two rows of 16,
+        // and a 20-unit margin, so at scale 0.5 the PNG is 420 x 441 pixels.
         let problem = r#"{"format": "itags-problem/1", "name": "one-block", "traits": ["t"],
             "species": [{"name": "car", "space": "ground", "speed": 1, "radius": 0, "traits": {"t": 1}}],
             "robots": [{"name": "r", "species": "car", "at": [10, 10]}],
@@ -180,7 +181,7 @@ mod tests {
         let (p, _) = crate::problem::Problem::parse(problem, None)
             .unwrap_or_else(|r| panic!("{}", r.render(None)));
         let picture = png(&super::super::svg(&p, None), 0.5).unwrap();
-        assert_eq!((picture.width, picture.height), (420, 420));
+        assert_eq!((picture.width, picture.height), (420, 441));
         // The middle of the building (map 50, 50: SVG 420, 420): its grey.
         assert_eq!(pixel(&picture, 210, 210), [0x8a, 0x8a, 0x8a, 255]);
         // Free ground (map 25, 75: SVG 220, 220): the map's background.
