@@ -6,7 +6,7 @@ mod common;
 
 use itags::domain::{icra2021::Icra2021, Domain, Generator, MapKind, RobocupMapFile};
 use itags::problem::Problem;
-use itags::render::palette::PALETTE;
+use itags::render::PALETTE;
 use itags::solution::SolutionFile;
 use itags::solve::{SolveOptions, Solver};
 

@@ -20,12 +20,13 @@ mod gantt;
 pub mod labels;
 mod legend;
 mod names;
-pub mod palette;
+mod palette;
 #[cfg(feature = "png")]
 mod png;
-pub mod shapes;
-pub mod text;
-pub mod ticks;
+mod shapes;
+mod text;
+mod ticks;
+pub use palette::PALETTE;
 #[cfg(feature = "png")]
 pub use png::{png, Png, PngError, Rasteriser};
 

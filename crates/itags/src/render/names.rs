@@ -9,7 +9,7 @@ use std::fmt::Write;
 use super::labels::{place, Label};
 use super::palette::{colour, repeats};
 use super::shapes::robot_marker;
-use super::text::{escape, width};
+use super::text::{escape, width, ASCENT, DESCENT};
 use super::Frame;
 use crate::geometry::{lerp, polyline_length, Point, Rect};
 use crate::problem::Problem;
@@ -276,7 +276,7 @@ fn draw_block(out: &mut String, b: &Block, at: Point) {
                 out,
                 r#"{swatch}<text class="label" x="{:.2}" y="{:.2}" fill="{fill}"{style}>{}</text>"#,
                 x + b.swatch_width(),
-                top + 0.75 + 0.8 * FONT,
+                top + (LINE - (ASCENT + DESCENT) * FONT) / 2.0 + ASCENT * FONT,
                 escape(&line.text)
             );
         }

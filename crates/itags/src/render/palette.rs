@@ -11,12 +11,6 @@
 //! colours of maximum contrast reach 10, and Tableau 20 reaches 12. Robots
 //! past the 24th repeat colours, so the picture also names them beside
 //! their paths.
-//!
-//! ```
-//! use itags::render::palette::{colour, PALETTE};
-//! assert_eq!(colour(0), PALETTE[0]);
-//! assert_eq!(colour(PALETTE.len()), PALETTE[0]);
-//! ```
 
 /// The colours, most distinct first.
 pub const PALETTE: [&str; 24] = [
@@ -156,6 +150,13 @@ mod tests {
             assert!((d - expected).abs() < 1e-4, "{a:?} {b:?}: {d}");
         }
         assert!((delta_e("#000000", "#ffffff") - 100.0).abs() < 0.01);
+    }
+
+    #[test]
+    fn colours_repeat_past_the_palette() {
+        assert_eq!(colour(1), PALETTE[1]);
+        assert_eq!(colour(PALETTE.len() + 1), PALETTE[1]);
+        assert!(!repeats(PALETTE.len() - 1) && repeats(PALETTE.len()));
     }
 
     #[test]

@@ -1,11 +1,5 @@
 //! Marker shapes: one per species for robots (circle, triangle, diamond,
 //! ...; past six species they repeat), and the task square.
-//!
-//! ```
-//! use itags::render::shapes::robot_marker;
-//! let m = robot_marker(1, 10.0, 10.0, 4.0, "#ff0000");
-//! assert!(m.starts_with("<polygon") && m.contains("fill=\"#ff0000\""));
-//! ```
 
 use std::fmt::Write;
 

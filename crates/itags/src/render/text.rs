@@ -1,14 +1,5 @@
 //! Text in pictures: how much room a line takes, estimated without a font
 //! (the SVG is written before any font is chosen), and escaping.
-//!
-//! ```
-//! use itags::render::text::{line_box, width};
-//! assert_eq!(width("fire-1", 10.0), 36.0);
-//! let b = line_box(100.0, 50.0, "fire-1", 10.0);
-//! assert_eq!((b.min.y, b.max.y), (42.0, 52.5));
-//! ```
-
-use crate::geometry::{Point, Rect};
 
 /// Width of `text` at font `size`: 0.6 em a character, a little more than
 /// the mean advance of DejaVu Sans and Liberation Sans (about 0.55 em), so
@@ -17,15 +8,10 @@ pub fn width(text: &str, size: f64) -> f64 {
     0.6 * size * text.chars().count() as f64
 }
 
-/// The box of one line of `text` drawn at baseline (`x`, `y`), anchored at
-/// its start: ascenders reach 0.8 em above the baseline, descenders 0.25
-/// em below.
-pub fn line_box(x: f64, y: f64, text: &str, size: f64) -> Rect {
-    Rect {
-        min: Point::new(x, y - 0.8 * size),
-        max: Point::new(x + width(text, size), y + 0.25 * size),
-    }
-}
+/// How far a line's ascenders reach above its baseline, in em.
+pub const ASCENT: f64 = 0.8;
+/// How far its descenders reach below, in em.
+pub const DESCENT: f64 = 0.25;
 
 /// `s` with the characters XML gives meaning to escaped.
 pub fn escape(s: &str) -> String {
@@ -33,4 +19,16 @@ pub fn escape(s: &str) -> String {
         .replace('<', "&lt;")
         .replace('>', "&gt;")
         .replace('"', "&quot;")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_line_takes_its_estimated_room() {
+        assert_eq!(width("fire-1", 10.0), 36.0);
+        assert_eq!(width("é<ß>", 10.0), 24.0);
+        assert_eq!(escape(r#"a<b & "c">"#), "a&lt;b &amp; &quot;c&quot;&gt;");
+    }
 }

@@ -1,13 +1,6 @@
 //! Axis ticks: round values for linear axes (steps of 1, 2 or 5 times a
 //! power of ten) and for log axes (powers of ten, with 2 and 5 times them
 //! between when the range is small), and their labels.
-//!
-//! ```
-//! use itags::render::ticks::{log_ticks, ticks};
-//! assert_eq!(ticks(0.0, 9.0, 5), [0.0, 2.0, 4.0, 6.0, 8.0, 10.0]);
-//! assert_eq!(log_ticks(0.3, 8.0), [0.2, 0.5, 1.0, 2.0, 5.0, 10.0]);
-//! assert_eq!(log_ticks(0.096, 214.0), [0.01, 0.1, 1.0, 10.0, 100.0, 1000.0]);
-//! ```
 
 /// Round tick values covering [lo, hi], about `n` of them: steps of 1, 2
 /// or 5 times a power of ten.
