@@ -1,0 +1,198 @@
+//! Experiment suites: named sets of solver configurations run over a set of
+//! problems, one JSON record per (problem, configuration), as the paper's
+//! experiments do (Section V).
+//!
+//! ```
+//! use itags::experiment::{Suite, Record};
+//! let configs = Suite::Alpha.configs();
+//! assert_eq!(configs.iter().map(|c| c.name.as_str()).collect::<Vec<_>>(),
+//!            ["itags-a0", "itags-a0.25", "itags-a0.5", "itags-a0.75", "itags-a1"]);
+//! ```
+
+use std::time::Duration;
+
+use strum::{Display, EnumIter, EnumString, IntoStaticStr};
+
+use crate::names::{unknown, UnknownName};
+use crate::problem::Problem;
+use crate::solve::{Algorithm, SolveOptions, Solver};
+
+mod record;
+mod report;
+
+pub use record::{prior, read_results, Prior, Record, Results, RunOptions};
+pub use report::{figures, report, Figure};
+
+/// A named solver configuration.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Config {
+    /// Its name in results files and reports (`itags-a0.5`, `cfla2`).
+    pub name: String,
+    /// The algorithm it runs.
+    pub algorithm: Algorithm,
+    /// TETAQ's alpha (ITAGS; the others ignore it).
+    pub alpha: f64,
+}
+
+impl Config {
+    /// The configuration of `algorithm` with `alpha`, named after both.
+    pub fn new(algorithm: Algorithm, alpha: f64) -> Config {
+        let name = match algorithm {
+            Algorithm::Itags => format!("itags-a{alpha}"),
+            other => other.name().to_string(),
+        };
+        Config {
+            name,
+            algorithm,
+            alpha,
+        }
+    }
+
+    /// Parses `itags:0.5`, `sequential`, `cfla`, `cfla2` or `ccf`.
+    ///
+    /// ```
+    /// use itags::experiment::{Config, ConfigError};
+    /// assert_eq!(Config::parse("itags:0.25").unwrap().name, "itags-a0.25");
+    /// assert!(matches!(Config::parse("itags:2"), Err(ConfigError::Alpha(_))));
+    /// assert!(matches!(Config::parse("rrt"), Err(ConfigError::Algorithm(_))));
+    /// ```
+    pub fn parse(text: &str) -> Result<Config, ConfigError> {
+        let (algo, alpha) = match text.split_once(':') {
+            Some((a, x)) => (a, Some(x)),
+            None => (text, None),
+        };
+        let algorithm: Algorithm = algo.parse()?;
+        let alpha = match alpha {
+            Some(x) => x
+                .parse::<f64>()
+                .ok()
+                .filter(|a| (0.0..=1.0).contains(a))
+                .ok_or_else(|| ConfigError::Alpha(text.to_string()))?,
+            None => 0.5,
+        };
+        Ok(Config::new(algorithm, alpha))
+    }
+}
+
+/// Why a configuration does not parse.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum ConfigError {
+    /// The algorithm before the `:` is unknown.
+    #[error(transparent)]
+    Algorithm(#[from] UnknownName),
+    /// The alpha after the `:` is not a number in [0, 1].
+    #[error("configuration {0:?}: alpha must be a number in [0, 1]")]
+    Alpha(String),
+}
+
+/// The paper's experiments.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Display, EnumIter, EnumString, IntoStaticStr)]
+#[strum(parse_err_ty = UnknownName, parse_err_fn = unknown_suite)]
+pub enum Suite {
+    /// First experiment: ITAGS with alpha in {0, 0.25, 0.5, 0.75, 1}.
+    #[strum(serialize = "alpha")]
+    Alpha,
+    /// Second experiment: ITAGS alpha = 0.5 against ITAGS_S.
+    #[strum(serialize = "sequential")]
+    Sequential,
+    /// Third experiment: ITAGS alpha = 0.5 against CFLA2 and CCF.
+    #[strum(serialize = "baselines")]
+    Baselines,
+    /// No configuration of its own: only those given explicitly.
+    #[strum(serialize = "custom")]
+    Custom,
+}
+
+fn unknown_suite(s: &str) -> UnknownName {
+    unknown::<Suite>("suite", s)
+}
+
+impl Suite {
+    /// The configurations the suite runs, in report order.
+    pub fn configs(self) -> Vec<Config> {
+        match self {
+            Suite::Alpha => [0.0, 0.25, 0.5, 0.75, 1.0]
+                .iter()
+                .map(|&a| Config::new(Algorithm::Itags, a))
+                .collect(),
+            Suite::Sequential => vec![
+                Config::new(Algorithm::Itags, 0.5),
+                Config::new(Algorithm::Sequential, 0.5),
+            ],
+            Suite::Baselines => vec![
+                Config::new(Algorithm::Itags, 0.5),
+                Config::new(Algorithm::Cfla2, 0.5),
+                Config::new(Algorithm::Ccf, 0.5),
+            ],
+            Suite::Custom => Vec::new(),
+        }
+    }
+}
+
+/// Limits every run of an experiment gets.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RunLimits {
+    /// Wall time of each run.
+    pub time: Duration,
+    /// Open-list nodes.
+    pub open: u64,
+    /// Bytes the search may hold (see [`SolveOptions::memory_limit`]).
+    pub memory: Option<u64>,
+    /// Time to keep improving each first solution (see
+    /// [`SolveOptions::improve`]); None: the problem's `solver.improve`.
+    pub improve: Option<Duration>,
+}
+
+/// The solver options of a run of `config` on `problem` under `limits`:
+/// the problem's own, overridden by the configuration and the limits.
+pub fn solve_options(
+    problem: &Problem,
+    config: &Config,
+    limits: RunLimits,
+    seed: u64,
+) -> SolveOptions {
+    let options = SolveOptions {
+        algorithm: config.algorithm,
+        alpha: config.alpha,
+        seed,
+        time_limit: Some(limits.time),
+        open_limit: Some(limits.open),
+        memory_limit: limits.memory,
+        ..SolveOptions::from_problem(problem)
+    };
+    SolveOptions {
+        improve: limits.improve.or(options.improve),
+        ..options
+    }
+}
+
+/// Solves `problem` (named `name`) with `config` under `limits`.
+pub fn run(name: &str, problem: &Problem, config: &Config, limits: RunLimits, seed: u64) -> Record {
+    let options = solve_options(problem, config, limits, seed);
+    let recorded = RunOptions::of(&options);
+    let outcome = Solver::new(problem, options).solve();
+    let s = &outcome.stats;
+    Record {
+        problem: name.to_string(),
+        config: config.name.clone(),
+        algorithm: config.algorithm,
+        alpha: config.alpha,
+        options: Some(recorded),
+        status: outcome.status,
+        makespan: outcome.solution.makespan,
+        lower_bound: Some(s.lower_bound),
+        reason: outcome.reason.clone(),
+        robots: problem.robots().len(),
+        tasks: problem.tasks().len(),
+        seconds: s.seconds,
+        allocation_seconds: s.allocation_seconds,
+        scheduling_seconds: s.scheduling_seconds,
+        motion_seconds: s.motion_seconds,
+        nodes_expanded: s.expanded,
+        nodes_generated: s.generated,
+        nodes_evaluated: s.evaluated,
+        nodes_pruned: s.pruned_motion,
+        tasks_allocated: s.tasks_allocated,
+        tasks_completed: s.tasks_completed,
+    }
+}
