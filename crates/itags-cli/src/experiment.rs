@@ -16,6 +16,7 @@ pub fn experiment(
     limits: RunLimits,
     jobs: usize,
     seed: u64,
+    shard: Option<(usize, usize)>,
 ) -> ExitCode {
     use itags::experiment::{run, Config, Prior};
     use rayon::prelude::*;
@@ -62,16 +63,30 @@ pub fn experiment(
     let mut runs: Vec<(usize, &Config)> = Vec::new();
     let mut differ: Vec<String> = Vec::new();
     let mut done = 0;
-    for (i, (name, problem)) in problems.iter().enumerate() {
-        for c in &configs {
-            let options = itags::experiment::solve_options(problem, c, limits, seed);
-            match itags::experiment::prior(&records, name, c, &options) {
-                Prior::New => runs.push((i, c)),
-                Prior::Done => done += 1,
-                Prior::Differs(what) => {
-                    differ.push(format!("{name} {}: {}", c.name, what.join(", ")))
-                }
-            }
+    // Every run in a fixed order, then this shard's share of them.
+    let all: Vec<(usize, &Config)> = (0..problems.len())
+        .flat_map(|i| configs.iter().map(move |c| (i, c)))
+        .collect();
+    let mine: Vec<bool> = match shard {
+        None => vec![true; all.len()],
+        Some((k, n)) => {
+            let costs: Vec<f64> = all
+                .iter()
+                .map(|&(i, _)| (problems[i].1.robots().len() * problems[i].1.tasks().len()) as f64)
+                .collect();
+            itags::experiment::shards(&costs, n)
+                .into_iter()
+                .map(|s| s == k)
+                .collect()
+        }
+    };
+    for (&(i, c), _) in all.iter().zip(&mine).filter(|(_, &m)| m) {
+        let (name, problem) = &problems[i];
+        let options = itags::experiment::solve_options(problem, c, limits, seed);
+        match itags::experiment::prior(&records, name, c, &options) {
+            Prior::New => runs.push((i, c)),
+            Prior::Done => done += 1,
+            Prior::Differs(what) => differ.push(format!("{name} {}: {}", c.name, what.join(", "))),
         }
     }
     if let Some(first) = differ.first() {
@@ -84,9 +99,14 @@ pub fn experiment(
         ));
     }
     say!(
-        "{} problems x {} configurations: {} runs to do, {} already in {}",
+        "{} problems x {} configurations{}: {} runs to do, {} already in {}",
         problems.len(),
         configs.len(),
+        shard.map_or(String::new(), |(k, n)| format!(
+            ", shard {} of {n} ({} runs)",
+            k + 1,
+            mine.iter().filter(|&&m| m).count()
+        )),
         runs.len(),
         done,
         out.display()
@@ -139,33 +159,42 @@ pub fn experiment(
     }
 }
 
-pub fn report(
-    results: &std::path::Path,
-    baseline: &str,
-    out: Option<&std::path::Path>,
-) -> ExitCode {
-    let text = match std::fs::read_to_string(results) {
-        Ok(t) => t,
-        Err(e) => return fail(format!("cannot read {}: {e}", results.display())),
+pub fn report(results: &[PathBuf], baseline: &str, out: Option<&std::path::Path>) -> ExitCode {
+    let mut texts = Vec::new();
+    for path in results {
+        match std::fs::read_to_string(path) {
+            Ok(t) => texts.push((path.display().to_string(), t)),
+            Err(e) => return fail(format!("cannot read {}: {e}", path.display())),
+        }
+    }
+    let files: Vec<(&str, &str)> = texts
+        .iter()
+        .map(|(n, t)| (n.as_str(), t.as_str()))
+        .collect();
+    let read = match itags::experiment::merge(&files) {
+        Ok(r) => r,
+        Err(e) => return fail(e),
     };
-    let read = itags::experiment::read_results(&text);
     for (line, _, why) in &read.damaged {
-        say!(
-            "{}:{line}: warning: not a result record ({why}); skipped",
-            results.display()
-        );
+        // `why` starts with the file's name.
+        let (file, why) = why.split_once(": ").unwrap_or(("", why));
+        say!("{file}:{line}: warning: not a result record ({why}); skipped");
     }
     let records = read.records;
+    let named = texts
+        .iter()
+        .map(|(n, _)| n.as_str())
+        .collect::<Vec<_>>()
+        .join(", ");
     if records.is_empty() {
-        return fail(format!("{} holds no result records", results.display()));
+        return fail(format!("{named} holds no result records"));
     }
     if !records.iter().any(|r| r.config == baseline) {
         let mut have: Vec<&str> = records.iter().map(|r| r.config.as_str()).collect();
         have.sort_unstable();
         have.dedup();
         return usage(&format!(
-            "no run of the baseline configuration \"{baseline}\" in {}; it has {}: choose one with --baseline",
-            results.display(),
+            "no run of the baseline configuration \"{baseline}\" in {named}; it has {}: choose one with --baseline",
             have.join(", ")
         ));
     }

@@ -168,14 +168,22 @@ enum Command {
         /// (within --time-limit).
         #[arg(long, allow_negative_numbers = true, value_parser = common::positive_seconds)]
         improve: Option<f64>,
+        /// Run only shard K of N (`K/N`): a deterministic share of the
+        /// (problem, configuration) runs, balanced by problem size; the N
+        /// shards together are the whole experiment.
+        #[arg(long, value_parser = itags::experiment::parse_shard)]
+        shard: Option<(usize, usize)>,
     },
     /// Tables of an experiment's results: solved % and tasks completed, and
     /// per metric the median, mean and median ratio to a baseline
     /// configuration, with Kruskal-Wallis and Dunn p-values; with --out-dir also
     /// report.md and the figures as SVG and PNG.
     Report {
-        /// The results file (JSON lines) of `itags experiment`.
-        results: PathBuf,
+        /// The results files (JSON lines) of `itags experiment`: one, or the
+        /// shards of one experiment, merged (a record in two files is kept
+        /// once; two different records of one run are refused).
+        #[arg(required = true)]
+        results: Vec<PathBuf>,
         /// The configuration others are compared with (default: itags-a0.5).
         #[arg(long, default_value = "itags-a0.5")]
         baseline: String,
@@ -381,6 +389,7 @@ fn main() -> ExitCode {
             jobs,
             seed,
             improve,
+            shard,
         } => experiment::experiment(
             suite,
             &problems,
@@ -394,6 +403,7 @@ fn main() -> ExitCode {
             },
             jobs,
             seed,
+            shard,
         ),
         Command::Generate(args) => generate::generate(&args),
         Command::Import {

@@ -19,9 +19,11 @@ use crate::solve::{Algorithm, SolveOptions, Solver};
 
 mod record;
 mod report;
+mod shard;
 
-pub use record::{prior, read_results, Prior, Record, Results, RunOptions};
+pub use record::{merge, prior, read_results, Prior, Record, Results, RunOptions};
 pub use report::{figures, report, Figure};
+pub use shard::{parse_shard, shards};
 
 /// A named solver configuration.
 #[derive(Clone, Debug, PartialEq)]

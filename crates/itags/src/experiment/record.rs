@@ -220,6 +220,73 @@ pub fn read_results(text: &str) -> Results {
     out
 }
 
+/// The records of several results files (shards of one experiment, say)
+/// as one: a record found twice exactly is kept once; two different
+/// records of one (problem, configuration) are a conflict, named in the
+/// error (`p-1 itags-a0.5: a.jsonl:3 and b.jsonl:7 differ`). `files` holds
+/// each file's name and text; records keep file order.
+///
+/// ```
+/// use itags::experiment::merge;
+/// let line = r#"{"problem":"p","config":"c","algorithm":"itags","alpha":0.5,"status":"solved","robots":1,"tasks":1,"seconds":1.0,"allocation_seconds":0.5,"scheduling_seconds":0.5,"motion_seconds":0.0,"nodes_expanded":1,"nodes_generated":1,"nodes_evaluated":1,"nodes_pruned":0}"#;
+/// let a = format!("{line}\n");
+/// assert_eq!(merge(&[("a", &a), ("b", &a)]).unwrap().records.len(), 1);
+/// let other = a.replace(r#""seconds":1.0"#, r#""seconds":2.0"#);
+/// assert!(merge(&[("a", &a), ("b", &other)]).unwrap_err().contains("p c: a:1 and b:1 differ"));
+/// ```
+pub fn merge(files: &[(&str, &str)]) -> Result<Results, String> {
+    let mut out = Results {
+        records: Vec::new(),
+        damaged: Vec::new(),
+        whole: 0,
+    };
+    // Where each (problem, configuration) was first seen.
+    let mut seen: std::collections::HashMap<(String, String), (usize, String)> =
+        std::collections::HashMap::new();
+    let mut conflicts = Vec::new();
+    for (name, text) in files {
+        let read = read_results(text);
+        let lines = record_lines(text);
+        for (r, line) in read.records.into_iter().zip(lines) {
+            let key = (r.problem.clone(), r.config.clone());
+            match seen.get(&key) {
+                None => {
+                    seen.insert(key, (out.records.len(), format!("{name}:{line}")));
+                    out.records.push(r);
+                }
+                Some((at, _)) if out.records[*at] == r => {}
+                Some((_, first)) => conflicts.push(format!(
+                    "{} {}: {first} and {name}:{line} differ",
+                    key.0, key.1
+                )),
+            }
+        }
+        out.damaged.extend(
+            read.damaged
+                .into_iter()
+                .map(|(l, t, why)| (l, t, format!("{name}: {why}"))),
+        );
+    }
+    match conflicts.first() {
+        None => Ok(out),
+        Some(first) => Err(format!(
+            "{} conflicting records ({first}{}); keep one of each",
+            conflicts.len(),
+            if conflicts.len() > 1 { ", ..." } else { "" }
+        )),
+    }
+}
+
+/// The line numbers (from 1) of the lines of `text` that are records, in
+/// order, as [`read_results`] finds them.
+fn record_lines(text: &str) -> Vec<usize> {
+    text.lines()
+        .enumerate()
+        .filter(|(_, l)| serde_json::from_str::<Record>(l.trim_end()).is_ok())
+        .map(|(i, _)| i + 1)
+        .collect()
+}
+
 #[cfg(test)]
 pub(crate) mod tests {
     use super::*;

@@ -1,0 +1,121 @@
+//! `experiment --shard K/N` and `report FILE...`: shards that together are
+//! the whole experiment, and merging their files.
+
+use std::collections::BTreeSet;
+use std::path::Path;
+use std::process::Command;
+
+fn itags() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_itags"))
+}
+
+/// The (problem, configuration, makespan) of every record in `path`.
+fn runs(path: &Path) -> Vec<(String, String, String)> {
+    std::fs::read_to_string(path)
+        .unwrap()
+        .lines()
+        .map(|l| {
+            let v: serde_json::Value = serde_json::from_str(l).unwrap();
+            (
+                v["problem"].as_str().unwrap().to_string(),
+                v["config"].as_str().unwrap().to_string(),
+                v["makespan"].to_string(),
+            )
+        })
+        .collect()
+}
+
+#[test]
+fn three_shards_are_the_whole_experiment_and_merge_back() {
+    let dir = std::env::temp_dir().join(format!("itags-cli-shards-{}", std::process::id()));
+    let problems = dir.join("problems");
+    let gen = itags()
+        .args([
+            "generate",
+            "icra2021",
+            "--count",
+            "5",
+            "--robots",
+            "6..8",
+            "--tasks",
+            "12..20",
+            "--out-dir",
+        ])
+        .arg(&problems)
+        .output()
+        .unwrap();
+    assert!(gen.status.success());
+    let run = |out: &Path, shard: Option<&str>| {
+        let mut c = itags();
+        c.args([
+            "experiment",
+            "custom",
+            "--config",
+            "itags:0.5",
+            "--config",
+            "itags:0",
+            "--problems",
+        ])
+        .arg(&problems)
+        .arg("-o")
+        .arg(out);
+        if let Some(s) = shard {
+            c.args(["--shard", s]);
+        }
+        let o = c.output().unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        String::from_utf8_lossy(&o.stderr).to_string()
+    };
+    let whole = dir.join("all.jsonl");
+    run(&whole, None);
+    let mut union = Vec::new();
+    let parts: Vec<_> = (1..=3).map(|k| dir.join(format!("s{k}.jsonl"))).collect();
+    for (k, part) in parts.iter().enumerate() {
+        let said = run(part, Some(&format!("{}/3", k + 1)));
+        assert!(said.contains(&format!("shard {} of 3", k + 1)), "{said}");
+        let mine = runs(part);
+        assert!(!mine.is_empty(), "every shard of 10 runs has some");
+        union.extend(mine);
+    }
+    // Disjoint, and together the unsharded run, with the same answers.
+    let as_set: BTreeSet<_> = union.iter().cloned().collect();
+    assert_eq!(as_set.len(), union.len(), "a run in two shards");
+    assert_eq!(as_set, runs(&whole).into_iter().collect::<BTreeSet<_>>());
+    // The report of the three files has the whole run's first table.
+    let report = |files: &[&Path]| {
+        let mut c = itags();
+        c.arg("report").args(files);
+        c.output().unwrap()
+    };
+    let first_table = |o: &std::process::Output| {
+        let text = String::from_utf8_lossy(&o.stdout).to_string();
+        text.split("\n\n").next().unwrap().to_string()
+    };
+    let merged = report(&[&parts[0], &parts[1], &parts[2]]);
+    assert!(
+        merged.status.success(),
+        "{}",
+        String::from_utf8_lossy(&merged.stderr)
+    );
+    assert_eq!(first_table(&merged), first_table(&report(&[&whole])));
+    assert!(first_table(&merged).contains("| itags-a0.5 | 5 |"));
+    // A file given twice is the same records; another run of the same
+    // experiment is a conflict, named.
+    assert!(report(&[&parts[0], &parts[0]]).status.success());
+    let clash = report(&[&parts[0], &whole]);
+    assert_eq!(clash.status.code(), Some(1));
+    let stderr = String::from_utf8_lossy(&clash.stderr);
+    assert!(
+        stderr.contains("conflicting records") && stderr.contains("s1.jsonl:1"),
+        "{stderr}"
+    );
+    let bad = itags()
+        .args(["experiment", "alpha", "--shard", "4/3", "--problems"])
+        .arg(&problems)
+        .arg("-o")
+        .arg(dir.join("x.jsonl"))
+        .output()
+        .unwrap();
+    assert_eq!(bad.status.code(), Some(2));
+    std::fs::remove_dir_all(&dir).ok();
+}
