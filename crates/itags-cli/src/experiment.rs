@@ -17,6 +17,7 @@ pub fn experiment(
     jobs: usize,
     seed: u64,
     shard: Option<(usize, usize)>,
+    progress: std::time::Duration,
 ) -> ExitCode {
     use itags::experiment::{run, Config, Prior};
     use rayon::prelude::*;
@@ -135,18 +136,28 @@ pub fn experiment(
         )
         .expect("the template is valid"),
     );
-    let failed: Vec<String> = pool.install(|| {
-        runs.par_iter()
-            .filter_map(|&(i, config)| {
-                let (name, problem) = &problems[i];
-                let record = run(name, problem, config, limits, seed);
-                let written = record.append_to(&mut *file.lock().expect("writers never panic"));
-                bar.inc(1);
-                written
-                    .err()
-                    .map(|e| format!("cannot write {}: {e}", out.display()))
-            })
-            .collect()
+    let count = Count::default();
+    let failed: Vec<String> = std::thread::scope(|s| {
+        // A line every `progress` where no bar can be drawn.
+        if !std::io::IsTerminal::is_terminal(&std::io::stderr()) {
+            s.spawn(|| count.log(total, clock, progress));
+        }
+        let failed = pool.install(|| {
+            runs.par_iter()
+                .filter_map(|&(i, config)| {
+                    let (name, problem) = &problems[i];
+                    let record = run(name, problem, config, limits, seed);
+                    let written = record.append_to(&mut *file.lock().expect("writers never panic"));
+                    bar.inc(1);
+                    count.add(record.status == itags::solve::Status::Solved);
+                    written
+                        .err()
+                        .map(|e| format!("cannot write {}: {e}", out.display()))
+                })
+                .collect()
+        });
+        count.finish();
+        failed
     });
     bar.finish_and_clear();
     say!(
@@ -274,4 +285,53 @@ fn append(path: &std::path::Path, text: &str) -> Result<(), String> {
         .open(path)
         .and_then(|mut f| f.write_all(text.as_bytes()))
         .map_err(|e| format!("cannot write {}: {e}", path.display()))
+}
+
+/// Runs done so far, for the progress lines.
+#[derive(Default)]
+struct Count {
+    done: std::sync::atomic::AtomicUsize,
+    unsolved: std::sync::atomic::AtomicUsize,
+    finished: std::sync::atomic::AtomicBool,
+}
+
+impl Count {
+    fn add(&self, solved: bool) {
+        use std::sync::atomic::Ordering::Relaxed;
+        self.done.fetch_add(1, Relaxed);
+        if !solved {
+            self.unsolved.fetch_add(1, Relaxed);
+        }
+    }
+
+    fn finish(&self) {
+        self.finished
+            .store(true, std::sync::atomic::Ordering::Relaxed);
+    }
+
+    /// Prints a progress line every `every` until [`Count::finish`].
+    fn log(&self, total: usize, clock: std::time::Instant, every: std::time::Duration) {
+        use std::sync::atomic::Ordering::Relaxed;
+        let mut next = every;
+        while !self.finished.load(Relaxed) {
+            std::thread::sleep(std::time::Duration::from_millis(20).min(every));
+            let elapsed = clock.elapsed();
+            if elapsed < next {
+                continue;
+            }
+            next = elapsed + every;
+            let (done, unsolved) = (self.done.load(Relaxed), self.unsolved.load(Relaxed));
+            let left = match done {
+                0 => "unknown".to_string(),
+                d => format!(
+                    "about {:.0} s",
+                    elapsed.as_secs_f64() / d as f64 * (total - d.min(total)) as f64
+                ),
+            };
+            say!(
+                "progress: {done}/{total} runs done ({unsolved} not solved), {:.0} s elapsed, {left} to go",
+                elapsed.as_secs_f64()
+            );
+        }
+    }
 }

@@ -173,6 +173,10 @@ enum Command {
         /// shards together are the whole experiment.
         #[arg(long, value_parser = itags::experiment::parse_shard)]
         shard: Option<(usize, usize)>,
+        /// When standard error is not a terminal (nohup, a cluster job):
+        /// seconds between progress lines.
+        #[arg(long, default_value = "10", value_parser = common::positive_seconds)]
+        progress: f64,
     },
     /// Tables of an experiment's results: solved % and tasks completed, and
     /// per metric the median, mean and median ratio to a baseline
@@ -390,6 +394,7 @@ fn main() -> ExitCode {
             seed,
             improve,
             shard,
+            progress,
         } => experiment::experiment(
             suite,
             &problems,
@@ -404,6 +409,7 @@ fn main() -> ExitCode {
             jobs,
             seed,
             shard,
+            std::time::Duration::from_secs_f64(progress),
         ),
         Command::Generate(args) => generate::generate(&args),
         Command::Import {

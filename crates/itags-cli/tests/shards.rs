@@ -117,5 +117,27 @@ fn three_shards_are_the_whole_experiment_and_merge_back() {
         .output()
         .unwrap();
     assert_eq!(bad.status.code(), Some(2));
+    // Standard error is not a terminal here: progress lines instead of a
+    // bar, at the interval asked.
+    let logged = itags()
+        .args([
+            "experiment",
+            "custom",
+            "--config",
+            "itags:0.5",
+            "--progress",
+            "0.001",
+            "--problems",
+        ])
+        .arg(&problems)
+        .arg("-o")
+        .arg(dir.join("logged.jsonl"))
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&logged.stderr);
+    assert!(
+        stderr.contains("progress: ") && stderr.contains("/5 runs done ("),
+        "{stderr}"
+    );
     std::fs::remove_dir_all(&dir).ok();
 }
