@@ -117,9 +117,20 @@ pub fn experiment(
         .append(true)
         .open(out)
     {
-        Ok(f) => std::sync::Mutex::new(f),
+        Ok(f) => std::sync::Arc::new(std::sync::Mutex::new(f)),
         Err(e) => return fail(format!("cannot open {}: {e}", out.display())),
     };
+    let total = runs.len();
+    let count = std::sync::Arc::new(Count::default());
+    // Ctrl-C or a termination signal: once no record is being written, say
+    // how many runs were saved, and stop (status 130).
+    let (f, c, name) = (file.clone(), count.clone(), out.display().to_string());
+    let _ = ctrlc::set_handler(move || {
+        let _writing = f.lock();
+        let done = c.done.load(std::sync::atomic::Ordering::SeqCst);
+        say!("interrupted: {done} of {total} runs saved in {name}; the same command resumes");
+        std::process::exit(130);
+    });
     let clock = std::time::Instant::now();
     let pool = match rayon::ThreadPoolBuilder::new()
         .num_threads(jobs.max(1))
@@ -128,7 +139,6 @@ pub fn experiment(
         Ok(p) => p,
         Err(e) => return fail(format!("cannot start {jobs} jobs: {e}")),
     };
-    let total = runs.len();
     // Drawn only when stderr is a terminal.
     let bar = indicatif::ProgressBar::new(total as u64).with_style(
         indicatif::ProgressStyle::with_template(
@@ -136,7 +146,6 @@ pub fn experiment(
         )
         .expect("the template is valid"),
     );
-    let count = Count::default();
     let failed: Vec<String> = std::thread::scope(|s| {
         // A line every `progress` where no bar can be drawn.
         if !std::io::IsTerminal::is_terminal(&std::io::stderr()) {
@@ -147,9 +156,14 @@ pub fn experiment(
                 .filter_map(|&(i, config)| {
                     let (name, problem) = &problems[i];
                     let record = run(name, problem, config, limits, seed);
-                    let written = record.append_to(&mut *file.lock().expect("writers never panic"));
+                    let written = {
+                        let mut f = file.lock().expect("writers never panic");
+                        // Counted under the lock, so that an interrupt
+                        // reports what is in the file.
+                        count.add(record.status == itags::solve::Status::Solved);
+                        record.append_to(&mut *f)
+                    };
                     bar.inc(1);
-                    count.add(record.status == itags::solve::Status::Solved);
                     written
                         .err()
                         .map(|e| format!("cannot write {}: {e}", out.display()))

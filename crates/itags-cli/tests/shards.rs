@@ -141,3 +141,53 @@ fn three_shards_are_the_whole_experiment_and_merge_back() {
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn an_interrupt_says_how_many_runs_were_saved() {
+    let dir = std::env::temp_dir().join(format!("itags-cli-interrupt-{}", std::process::id()));
+    let problems = dir.join("problems");
+    let gen = itags()
+        .args(["generate", "icra2021", "--count", "20", "--out-dir"])
+        .arg(&problems)
+        .output()
+        .unwrap();
+    assert!(gen.status.success());
+    let results = dir.join("r.jsonl");
+    // Pure NSQ runs to its 0.5 s limit: 20 runs take 10 s.
+    let child = itags()
+        .args([
+            "experiment",
+            "custom",
+            "--config",
+            "itags:1",
+            "--time-limit",
+            "0.5",
+            "--problems",
+        ])
+        .arg(&problems)
+        .arg("-o")
+        .arg(&results)
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let start = std::time::Instant::now();
+    while std::fs::read_to_string(&results).map_or(0, |t| t.lines().count()) < 2 {
+        assert!(start.elapsed().as_secs() < 60, "no record written");
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+    let kill = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(kill.success());
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(130));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    let saved = std::fs::read_to_string(&results).unwrap().lines().count();
+    assert!(saved < 20, "the run ended before the interrupt");
+    assert!(
+        stderr.contains(&format!("interrupted: {saved} of 20 runs saved in")),
+        "{stderr}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
