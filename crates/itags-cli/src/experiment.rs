@@ -184,31 +184,68 @@ pub fn experiment(
     }
 }
 
-pub fn report(results: &[PathBuf], baseline: &str, out: Option<&std::path::Path>) -> ExitCode {
-    let mut texts = Vec::new();
-    for path in results {
-        match std::fs::read_to_string(path) {
-            Ok(t) => texts.push((path.display().to_string(), t)),
-            Err(e) => return fail(format!("cannot read {}: {e}", path.display())),
-        }
+/// `itags experiment merge FILE... -o OUT`.
+pub fn merge(files: &[PathBuf], output: &std::path::Path) -> ExitCode {
+    if let Some(same) = files.iter().find(|f| f.as_path() == output) {
+        return usage(&format!(
+            "{}: the merged file must not be one of the inputs",
+            same.display()
+        ));
     }
-    let files: Vec<(&str, &str)> = texts
-        .iter()
-        .map(|(n, t)| (n.as_str(), t.as_str()))
-        .collect();
-    let read = match itags::experiment::merge(&files) {
+    let read = match read_all(files) {
         Ok(r) => r,
         Err(e) => return fail(e),
     };
+    let mut text = Vec::new();
+    for r in &read.records {
+        if let Err(e) = r.append_to(&mut text) {
+            return fail(e.to_string());
+        }
+    }
+    if let Err(e) = std::fs::write(output, &text) {
+        return fail(format!("cannot write {}: {e}", output.display()));
+    }
+    say!(
+        "wrote {} records from {} files to {}",
+        read.records.len(),
+        files.len(),
+        output.display()
+    );
+    ExitCode::from(EXIT_OK)
+}
+
+/// The records of `files` merged ([`itags::experiment::merge`]), each
+/// damaged line reported.
+fn read_all(files: &[PathBuf]) -> Result<itags::experiment::Results, String> {
+    let mut texts = Vec::new();
+    for path in files {
+        match std::fs::read_to_string(path) {
+            Ok(t) => texts.push((path.display().to_string(), t)),
+            Err(e) => return Err(format!("cannot read {}: {e}", path.display())),
+        }
+    }
+    let named: Vec<(&str, &str)> = texts
+        .iter()
+        .map(|(n, t)| (n.as_str(), t.as_str()))
+        .collect();
+    let read = itags::experiment::merge(&named)?;
     for (line, _, why) in &read.damaged {
         // `why` starts with the file's name.
         let (file, why) = why.split_once(": ").unwrap_or(("", why));
         say!("{file}:{line}: warning: not a result record ({why}); skipped");
     }
+    Ok(read)
+}
+
+pub fn report(results: &[PathBuf], baseline: &str, out: Option<&std::path::Path>) -> ExitCode {
+    let read = match read_all(results) {
+        Ok(r) => r,
+        Err(e) => return fail(e),
+    };
     let records = read.records;
-    let named = texts
+    let named = results
         .iter()
-        .map(|(n, _)| n.as_str())
+        .map(|p| p.display().to_string())
         .collect::<Vec<_>>()
         .join(", ");
     if records.is_empty() {

@@ -133,18 +133,24 @@ enum Command {
     Generate(GenerateArgs),
     /// Run an experiment suite over a folder of problems: one JSON line per
     /// (problem, configuration) in the results file. Runs already in the
-    /// file are skipped, so an interrupted experiment resumes.
+    /// file are skipped, so an interrupted experiment resumes. `experiment
+    /// merge FILE... -o OUT` merges results files (the shards of one
+    /// experiment) into one.
+    #[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
     Experiment {
+        #[command(subcommand)]
+        action: Option<ExperimentAction>,
         /// alpha (ITAGS with alpha 0, 0.25, 0.5, 0.75, 1), sequential (ITAGS
         /// alpha 0.5 and ITAGS_S), baselines (ITAGS alpha 0.5, CFLA2 and
         /// CCF), or custom (only the --config ones).
-        suite: Suite,
+        #[arg(required = true)]
+        suite: Option<Suite>,
         /// Folder of problem files (*.json).
-        #[arg(long)]
-        problems: PathBuf,
+        #[arg(long, required = true)]
+        problems: Option<PathBuf>,
         /// The results file (JSON lines), appended to.
-        #[arg(short, long, alias = "out")]
-        output: PathBuf,
+        #[arg(short, long, alias = "out", required = true)]
+        output: Option<PathBuf>,
         /// Extra configurations, `itags:ALPHA`, `sequential`, `cfla`, `cfla2`
         /// or `ccf`; repeatable.
         #[arg(long)]
@@ -234,6 +240,22 @@ enum Command {
         problem: PathBuf,
         /// The solution file (itags-solution/1).
         solution: PathBuf,
+    },
+}
+
+/// What `itags experiment` does other than run a suite.
+#[derive(Subcommand)]
+enum ExperimentAction {
+    /// Merge results files (the shards of one experiment, say) into one: a
+    /// record found twice is kept once; two different records of one run
+    /// are refused, naming both lines.
+    Merge {
+        /// The results files.
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+        /// The merged file to write (not one of the inputs).
+        #[arg(short, long)]
+        output: PathBuf,
     },
 }
 
@@ -383,9 +405,14 @@ fn main() -> ExitCode {
             out_dir,
         } => experiment::report(&results, &baseline, out_dir.as_deref()),
         Command::Experiment {
-            suite,
-            problems,
-            output,
+            action: Some(ExperimentAction::Merge { files, output }),
+            ..
+        } => experiment::merge(&files, &output),
+        Command::Experiment {
+            action: None,
+            suite: Some(suite),
+            problems: Some(problems),
+            output: Some(output),
             config,
             time_limit,
             open_limit,
@@ -411,6 +438,10 @@ fn main() -> ExitCode {
             shard,
             std::time::Duration::from_secs_f64(progress),
         ),
+        // clap asks for these; this is only what a missing one would say.
+        Command::Experiment { .. } => {
+            common::usage("experiment needs a suite, --problems DIR and -o FILE")
+        }
         Command::Generate(args) => generate::generate(&args),
         Command::Import {
             format,

@@ -99,6 +99,29 @@ fn three_shards_are_the_whole_experiment_and_merge_back() {
     );
     assert_eq!(first_table(&merged), first_table(&report(&[&whole])));
     assert!(first_table(&merged).contains("| itags-a0.5 | 5 |"));
+    // `experiment merge` writes the three as one file: the whole run's
+    // records, each once.
+    let merged_file = dir.join("merged.jsonl");
+    let m = itags()
+        .args(["experiment", "merge"])
+        .args(&parts)
+        .arg("-o")
+        .arg(&merged_file)
+        .output()
+        .unwrap();
+    assert!(m.status.success(), "{}", String::from_utf8_lossy(&m.stderr));
+    let back: BTreeSet<_> = runs(&merged_file).into_iter().collect();
+    assert_eq!(back, as_set);
+    assert_eq!(runs(&merged_file).len(), 10);
+    let clash = itags()
+        .args(["experiment", "merge"])
+        .arg(&parts[0])
+        .arg(&whole)
+        .arg("-o")
+        .arg(dir.join("clash.jsonl"))
+        .output()
+        .unwrap();
+    assert_eq!(clash.status.code(), Some(1));
     // A file given twice is the same records; another run of the same
     // experiment is a conflict, named.
     assert!(report(&[&parts[0], &parts[0]]).status.success());
