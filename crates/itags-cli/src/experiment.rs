@@ -18,6 +18,7 @@ pub fn experiment(
     seed: u64,
     shard: Option<(usize, usize)>,
     progress: std::time::Duration,
+    cluster: Option<Cluster>,
 ) -> ExitCode {
     use itags::experiment::{run, Config, Prior};
     use rayon::prelude::*;
@@ -54,6 +55,13 @@ pub fn experiment(
             )),
             None => return fail(format!("{} is not a valid problem", f.display())),
         }
+    }
+    if let Some(cluster) = cluster {
+        let sizes: Vec<f64> = problems
+            .iter()
+            .map(|(_, p)| (p.robots().len() * p.tasks().len()) as f64)
+            .collect();
+        return write_slurm(&cluster, suite, &sizes, configs.len(), out, &limits, jobs);
     }
     let records = match resume(out) {
         Ok(r) => r,
@@ -182,6 +190,92 @@ pub fn experiment(
         Some(e) => fail(e),
         None => ExitCode::from(EXIT_OK),
     }
+}
+
+/// Where and how `--slurm` writes its job array.
+pub struct Cluster {
+    /// The folder of the scripts, results and logs.
+    pub dir: PathBuf,
+    /// Array tasks.
+    pub shards: usize,
+    /// Array tasks at once.
+    pub max_running: usize,
+    /// What every shard is given (suite, problems, options).
+    pub arguments: Vec<String>,
+}
+
+/// Writes the Slurm scripts of an experiment of `configs` configurations
+/// over problems of `sizes` (robots x tasks) and says how to submit them.
+fn write_slurm(
+    cluster: &Cluster,
+    suite: Suite,
+    sizes: &[f64],
+    configs: usize,
+    out: &std::path::Path,
+    limits: &RunLimits,
+    jobs: usize,
+) -> ExitCode {
+    let costs: Vec<f64> = sizes
+        .iter()
+        .flat_map(|&s| std::iter::repeat_n(s, configs))
+        .collect();
+    let shards = cluster.shards.min(costs.len().max(1));
+    let mut per_shard = vec![0usize; shards];
+    for s in itags::experiment::shards(&costs, shards) {
+        per_shard[s] += 1;
+    }
+    let absolute = |p: &std::path::Path| {
+        std::path::absolute(p)
+            .unwrap_or_else(|_| p.to_path_buf())
+            .display()
+            .to_string()
+    };
+    let itags = std::env::current_exe()
+        .map(|p| p.display().to_string())
+        .unwrap_or_else(|_| "itags".to_string());
+    let plan = itags::experiment::SlurmPlan {
+        itags,
+        arguments: cluster.arguments.clone(),
+        dir: absolute(&cluster.dir),
+        output: absolute(out),
+        name: format!("itags-{suite}"),
+        shards,
+        max_running: cluster.max_running.min(shards),
+        runs_per_shard: per_shard.iter().copied().max().unwrap_or(0),
+        time_limit: limits.time,
+        memory_limit: limits.memory.unwrap_or(2 << 30),
+        jobs,
+    };
+    for sub in ["results", "logs"] {
+        if let Err(e) = std::fs::create_dir_all(cluster.dir.join(sub)) {
+            return fail(format!(
+                "cannot create {}: {e}",
+                cluster.dir.join(sub).display()
+            ));
+        }
+    }
+    for (name, text) in plan.scripts() {
+        let path = cluster.dir.join(name);
+        if let Err(e) = write_output(&text, Some(&path)) {
+            return fail(e);
+        }
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::PermissionsExt;
+            let _ = std::fs::set_permissions(&path, std::fs::Permissions::from_mode(0o755));
+        }
+    }
+    say!(
+        "wrote a Slurm job array to {}: {shards} shards of at most {} runs ({} runs in all), \
+         each asking for {} s and {} MiB; submit it with {}/submit.sh",
+        cluster.dir.display(),
+        plan.runs_per_shard,
+        costs.len(),
+        plan.task_time().as_secs(),
+        plan.task_memory_mib(),
+        cluster.dir.display()
+    );
+    ExitCode::from(EXIT_OK)
 }
 
 /// `itags experiment merge FILE... -o OUT`.

@@ -183,6 +183,17 @@ enum Command {
         /// seconds between progress lines.
         #[arg(long, default_value = "10", value_parser = common::positive_seconds)]
         progress: f64,
+        /// Write (and do not run) a Slurm job array for this experiment to
+        /// this folder: array.sbatch (one task per shard), merge.sbatch
+        /// (their results into -o), submit.sh (both). See docs/cluster.md.
+        #[arg(long, conflicts_with = "shard")]
+        slurm: Option<PathBuf>,
+        /// With --slurm: the number of shards (array tasks).
+        #[arg(long, default_value_t = 8, value_parser = at_least_one::<usize>, requires = "slurm")]
+        shards: usize,
+        /// With --slurm: how many array tasks may run at once (default: all).
+        #[arg(long, value_parser = at_least_one::<usize>, requires = "slurm")]
+        max_running: Option<usize>,
     },
     /// Tables of an experiment's results: solved % and tasks completed, and
     /// per metric the median, mean and median ratio to a baseline
@@ -356,6 +367,14 @@ pub struct GenerateArgs {
     output: Option<PathBuf>,
 }
 
+/// `path` made absolute (for scripts that run elsewhere), as text.
+fn absolute(path: &std::path::Path) -> String {
+    std::path::absolute(path)
+        .unwrap_or_else(|_| path.to_path_buf())
+        .display()
+        .to_string()
+}
+
 /// A whole number, at least 1 (a clap value parser).
 fn at_least_one<T: std::str::FromStr + From<u8> + PartialOrd>(text: &str) -> Result<T, String> {
     match text.parse::<T>() {
@@ -422,22 +441,60 @@ fn main() -> ExitCode {
             improve,
             shard,
             progress,
-        } => experiment::experiment(
-            suite,
-            &problems,
-            &output,
-            &config,
-            RunLimits {
-                time: std::time::Duration::from_secs_f64(time_limit),
-                open: open_limit,
-                memory: Some(memory_limit),
-                improve: improve.map(std::time::Duration::from_secs_f64),
-            },
-            jobs,
-            seed,
-            shard,
-            std::time::Duration::from_secs_f64(progress),
-        ),
+            slurm,
+            shards,
+            max_running,
+        } => {
+            // What every shard of a cluster run is given again.
+            let mut arguments = vec![
+                suite.to_string(),
+                "--problems".to_string(),
+                absolute(&problems),
+            ];
+            for c in &config {
+                arguments.extend(["--config".to_string(), c.clone()]);
+            }
+            arguments.extend([
+                "--time-limit".to_string(),
+                time_limit.to_string(),
+                "--open-limit".to_string(),
+                open_limit.to_string(),
+                "--memory-limit".to_string(),
+                memory_limit.to_string(),
+                "--jobs".to_string(),
+                jobs.to_string(),
+                "--seed".to_string(),
+                seed.to_string(),
+                "--progress".to_string(),
+                progress.to_string(),
+            ]);
+            if let Some(i) = improve {
+                arguments.extend(["--improve".to_string(), i.to_string()]);
+            }
+            let cluster = slurm.map(|dir| experiment::Cluster {
+                dir,
+                shards,
+                max_running: max_running.unwrap_or(shards),
+                arguments,
+            });
+            experiment::experiment(
+                suite,
+                &problems,
+                &output,
+                &config,
+                RunLimits {
+                    time: std::time::Duration::from_secs_f64(time_limit),
+                    open: open_limit,
+                    memory: Some(memory_limit),
+                    improve: improve.map(std::time::Duration::from_secs_f64),
+                },
+                jobs,
+                seed,
+                shard,
+                std::time::Duration::from_secs_f64(progress),
+                cluster,
+            )
+        }
         // clap asks for these; this is only what a missing one would say.
         Command::Experiment { .. } => {
             common::usage("experiment needs a suite, --problems DIR and -o FILE")

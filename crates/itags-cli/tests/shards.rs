@@ -214,3 +214,86 @@ fn an_interrupt_says_how_many_runs_were_saved() {
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn slurm_scripts_run_as_shards_and_merge_to_the_whole_experiment() {
+    let dir = std::env::temp_dir().join(format!("itags-cli-slurm-{}", std::process::id()));
+    let problems = dir.join("problems");
+    let gen = itags()
+        .args([
+            "generate",
+            "icra2021",
+            "--count",
+            "6",
+            "--robots",
+            "6..8",
+            "--tasks",
+            "12..16",
+            "--out-dir",
+        ])
+        .arg(&problems)
+        .output()
+        .unwrap();
+    assert!(gen.status.success());
+    let experiment = |extra: &[&str], out: &Path| {
+        let o = itags()
+            .args([
+                "experiment",
+                "custom",
+                "--config",
+                "itags:0.5",
+                "--config",
+                "itags:0",
+                "--problems",
+            ])
+            .arg(&problems)
+            .arg("-o")
+            .arg(out)
+            .args(extra)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        String::from_utf8_lossy(&o.stderr).to_string()
+    };
+    let cluster = dir.join("cluster");
+    let merged = dir.join("merged results.jsonl");
+    let said = experiment(
+        &[
+            "--slurm",
+            cluster.to_str().unwrap(),
+            "--shards",
+            "3",
+            "--max-running",
+            "2",
+        ],
+        &merged,
+    );
+    assert!(said.contains("3 shards of at most"), "{said}");
+    assert!(!merged.exists(), "--slurm writes scripts and runs nothing");
+    let array = std::fs::read_to_string(cluster.join("array.sbatch")).unwrap();
+    assert!(array.contains("#SBATCH --array=1-3%2\n"), "{array}");
+    // 12 runs in 3 shards of 4: 4 x 60 s x 1.2 + 300 s = 588 s, 10 min.
+    assert!(array.contains("#SBATCH --time=00:10:00\n"), "{array}");
+    assert!(array.contains("#SBATCH --mem=3072M\n"), "{array}");
+    // The scripts run as Slurm would run them: each array task with its
+    // id, then the merge.
+    for k in 1..=3 {
+        let o = Command::new("bash")
+            .arg(cluster.join("array.sbatch"))
+            .env("SLURM_ARRAY_TASK_ID", k.to_string())
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    let o = Command::new("bash")
+        .arg(cluster.join("merge.sbatch"))
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let local = dir.join("local.jsonl");
+    experiment(&[], &local);
+    let set = |p: &Path| runs(p).into_iter().collect::<BTreeSet<_>>();
+    assert_eq!(runs(&merged).len(), 12);
+    assert_eq!(set(&merged), set(&local));
+    std::fs::remove_dir_all(&dir).ok();
+}

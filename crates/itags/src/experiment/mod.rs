@@ -20,10 +20,12 @@ use crate::solve::{Algorithm, SolveOptions, Solver};
 mod record;
 mod report;
 mod shard;
+mod slurm;
 
 pub use record::{merge, prior, read_results, Prior, Record, Results, RunOptions};
 pub use report::{figures, report, Figure};
 pub use shard::{parse_shard, shards};
+pub use slurm::SlurmPlan;
 
 /// A named solver configuration.
 #[derive(Clone, Debug, PartialEq)]
