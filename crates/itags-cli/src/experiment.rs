@@ -44,17 +44,39 @@ pub fn experiment(
         return fail(format!("no problem files (*.json) in {}", dir.display()));
     }
     let mut problems = Vec::new();
+    // A warning that many problems share (a generator's unused trait) is
+    // said once, with how many files have it.
+    let mut warned: Vec<(String, String, usize)> = Vec::new();
     for f in &files {
-        match load(f) {
-            Some(p) => problems.push((
-                f.file_stem()
-                    .unwrap_or_default()
-                    .to_string_lossy()
-                    .to_string(),
-                p,
-            )),
-            None => return fail(format!("{} is not a valid problem", f.display())),
+        match itags::problem::Problem::load(f) {
+            Ok((p, warnings)) => {
+                for w in &warnings {
+                    let text = w.to_string();
+                    match warned.iter_mut().find(|(t, _, _)| *t == text) {
+                        Some(seen) => seen.2 += 1,
+                        None => warned.push((text, f.display().to_string(), 1)),
+                    }
+                }
+                problems.push((
+                    f.file_stem()
+                        .unwrap_or_default()
+                        .to_string_lossy()
+                        .to_string(),
+                    p,
+                ));
+            }
+            Err(report) => {
+                say_raw!("{}", report.render(Some(&f.display().to_string())));
+                return fail(format!("{} is not a valid problem", f.display()));
+            }
         }
+    }
+    for (text, first, count) in &warned {
+        let others = match count {
+            1 => String::new(),
+            n => format!(" (and {} more files)", n - 1),
+        };
+        say!("{first}{others}: {text}");
     }
     if let Some(cluster) = cluster {
         let sizes: Vec<f64> = problems
