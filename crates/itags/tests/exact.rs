@@ -141,6 +141,50 @@ fn exact_at_a_time_limit_returns_the_best_found() {
     assert!(makespan <= e.itags_makespan.unwrap());
 }
 
+/// The node limit bounds ITAGS's expansions and the branch and bound's
+/// nodes together (it once bounded ITAGS alone: `--node-limit 1` on
+/// examples/medium.json searched for the file's whole 120 s).
+#[test]
+fn exact_at_a_node_limit_stops_the_branch_and_bound() {
+    let generator = itags::domain::mrta::Mrta {
+        robots: 6..=6,
+        tasks: 15..=15,
+        return_depot: true,
+        ..Default::default()
+    };
+    let (p, _) = Problem::from_file(&generator.generate(0), None).unwrap();
+    for limit in [1, 50, 5000] {
+        let options = SolveOptions {
+            algorithm: Algorithm::Exact,
+            node_limit: Some(limit),
+            time_limit: Some(std::time::Duration::from_secs(60)),
+            ..SolveOptions::default()
+        };
+        let started = std::time::Instant::now();
+        let o = Solver::new(&p, options).solve();
+        assert!(
+            started.elapsed().as_secs_f64() < 10.0,
+            "{limit}: {:?}",
+            started.elapsed()
+        );
+        let e = o.stats.exact.clone().unwrap();
+        assert!(!e.proven_optimal, "{limit}");
+        assert!(o.stats.expanded + e.exact_nodes <= limit, "{limit}: {o:?}");
+        let why = match o.status {
+            Status::Solved => {
+                assert!(verify(&p, &o.solution).is_empty(), "{limit}");
+                o.stats.stopped_by.clone().unwrap()
+            }
+            Status::Limit => o.reason.clone().unwrap(),
+            other => panic!("{limit}: {other}"),
+        };
+        assert!(
+            why.contains(&format!("node limit of {limit}")),
+            "{limit}: {why}"
+        );
+    }
+}
+
 #[test]
 fn exact_refuses_problems_too_large_for_it() {
     let p = common::random_problem(5, 21..22, 2..3);

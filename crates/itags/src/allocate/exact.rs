@@ -154,6 +154,8 @@ struct Bb<'a> {
     best: Option<Vec<(usize, u32)>>,
     nodes: u64,
     deadline: Option<Instant>,
+    /// The nodes it may search (what the node limit leaves after ITAGS).
+    budget: Option<u64>,
     stopped: bool,
     /// The least bound of the prefixes left unsearched when stopped: with
     /// the incumbent, a bound on the optimum.
@@ -225,8 +227,9 @@ impl Bb<'_> {
     }
 
     fn search(&mut self, p: &mut Prefix) {
-        self.nodes += 1;
-        if self.nodes % 1024 == 0 && self.deadline.is_some_and(|d| Instant::now() >= d) {
+        if self.budget.is_some_and(|b| self.nodes >= b)
+            || (self.nodes % 1024 == 0 && self.deadline.is_some_and(|d| Instant::now() >= d))
+        {
             self.stopped = true;
         }
         if self.stopped {
@@ -234,6 +237,7 @@ impl Bb<'_> {
             self.frontier = self.frontier.min(self.bound(p));
             return;
         }
+        self.nodes += 1;
         let n = p.end.len();
         if p.order.len() == n {
             if p.makespan < self.incumbent * (1.0 - 1e-9) {
@@ -364,7 +368,12 @@ pub(super) fn run(
     }
     let itags_makespan = first.found.as_ref().map(|(_, s)| s.makespan);
     let t = Instant::now();
-    let bb = branch_and_bound(problem, motion, itags_makespan, deadline);
+    // The node limit bounds ITAGS's expansions and the branch and bound's
+    // nodes together.
+    let budget = options
+        .node_limit
+        .map(|n| n.saturating_sub(first.stats.expanded));
+    let bb = branch_and_bound(problem, motion, itags_makespan, (deadline, budget));
     stats.scheduling_seconds += t.elapsed().as_secs_f64();
     let found = match bb
         .best
@@ -392,7 +401,15 @@ pub(super) fn run(
         };
         stats.lower_bound = stats.lower_bound.max(proven);
     }
-    let limit = || time_limit_reached(options.time_limit.unwrap_or_default());
+    let limit = || {
+        match options.node_limit {
+        Some(n) if budget.is_some_and(|b| bb.nodes >= b) => format!(
+            "node limit of {n} nodes reached ({} expanded by ITAGS, {} searched by the branch and bound)",
+            first.stats.expanded, bb.nodes
+        ),
+        _ => time_limit_reached(options.time_limit.unwrap_or_default()),
+    }
+    };
     let ending = match (found, finished) {
         (Some(f), true) => (Status::Solved, None, Some(f)),
         (Some(f), false) => {
@@ -409,12 +426,12 @@ pub(super) fn run(
 }
 
 /// The branch and bound from an incumbent of makespan `incumbent`, until
-/// done or `deadline`.
+/// done, the deadline or the node budget.
 fn branch_and_bound<'a>(
     problem: &'a Problem,
     motion: &Motion,
     incumbent: Option<f64>,
-    deadline: Option<Instant>,
+    (deadline, budget): (Option<Instant>, Option<u64>),
 ) -> Bb<'a> {
     let (n, robots) = (problem.tasks().len(), problem.robots().len());
     let times = Times::new(problem, motion);
@@ -433,6 +450,7 @@ fn branch_and_bound<'a>(
         best: None,
         nodes: 0,
         deadline,
+        budget,
         stopped: false,
         frontier: f64::INFINITY,
     };
