@@ -8,6 +8,27 @@ use serde::{Deserialize, Serialize};
 /// Lengths closer than this are treated as equal (map units).
 pub const LENGTH_EPS: f64 = 1e-9;
 
+/// How far beside the middle of a *piece* of a point robot's segment (a
+/// stretch between the places it touches walls) the two probes lie that
+/// tell whether blocked space lies on both sides of it, a seam such as two
+/// touching obstacles or an obstacle touching the bounds. The motion layer
+/// and the verifier both use it, so that they agree on which seams are
+/// closed.
+///
+/// A thousandth of the piece, at least `10 * LENGTH_EPS` so that a probe is
+/// beyond the tolerance of the point tests (a probe within `LENGTH_EPS` of
+/// an obstacle's edge is not inside it), and at most 1e-7; but never more
+/// than an eighth of the piece, so that the probes stay beside it: a longer
+/// probe off a short piece reaches past its ends, and at a corner of the
+/// bounds it would find blocked space on both sides of a piece that leaves
+/// the corner into the open. (So a seam shorter than `8 * LENGTH_EPS` is
+/// below the resolution and may pass as free.)
+pub fn seam_probe(piece: f64) -> f64 {
+    (piece * 1e-3)
+        .clamp(10.0 * LENGTH_EPS, 1e-7)
+        .min(piece / 8.0)
+}
+
 /// A point of the plane, in map units (metres). Files write it as `[x, y]`.
 #[derive(Clone, Copy, Debug, PartialEq, Default, Serialize, Deserialize)]
 #[serde(from = "[f64; 2]", into = "[f64; 2]")]

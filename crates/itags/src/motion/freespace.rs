@@ -17,7 +17,7 @@ use rstar::{PointDistance, RTree, RTreeObject, SelectionFunction, AABB};
 
 use crate::geometry::{
     lerp, orient, point_segment_distance, project_onto_segment, ring_contains,
-    ring_contains_or_touches, ring_edges, segment_meets_rect, segment_segment_distance,
+    ring_contains_or_touches, ring_edges, seam_probe, segment_meets_rect, segment_segment_distance,
     segments_cross, Point, Rect, LENGTH_EPS,
 };
 
@@ -38,14 +38,6 @@ const STRAIGHT_ON_TOLERANCE: f64 = 1e-12;
 /// Pieces of a segment no longer than this fraction of it (a parameter in
 /// [0, 1], not a length) are skipped as too short to matter.
 const MIN_PIECE_FRACTION: f64 = 1e-12;
-
-/// A point robot's segment: how far the two seam probes lie beside the
-/// middle of each piece between wall touches, as a fraction of the piece's
-/// length (then capped at [`SEAM_PROBE_MAX`]).
-const SEAM_PROBE_FRACTION: f64 = 1e-3;
-
-/// The farthest (map units) a seam probe goes from the segment.
-const SEAM_PROBE_MAX: f64 = 1e-7;
 
 /// The probe that tells whether a sector at a wall vertex is free lies this
 /// fraction of the shortest wall there from the vertex (then capped at
@@ -451,7 +443,7 @@ impl FreeSpace {
                 // A piece along walls must have free space on one side at least:
                 // the seam between two touching obstacles is blocked.
                 let m = lerp(a, b, (w[0] + w[1]) / 2.0);
-                let eps = ((w[1] - w[0]) * len * SEAM_PROBE_FRACTION).min(SEAM_PROBE_MAX);
+                let eps = seam_probe((w[1] - w[0]) * len);
                 let side = |s: f64| {
                     self.centre(Point::new(
                         m.x + s * eps * normal.x,

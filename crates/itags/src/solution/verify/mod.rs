@@ -18,7 +18,10 @@
 //!   robot's space, and it does not run along a seam where blocked space
 //!   lies on both sides (two touching obstacles, an obstacle touching the
 //!   bounds): the segment is cut where it meets an edge, and the middle of
-//!   each piece, and two points just beside it, are tested; this is exact;
+//!   each piece, and two points just beside it (at
+//!   [`geometry::seam_probe`](crate::geometry::seam_probe), the distance
+//!   the motion layer probes at too), are tested; this is exact down to
+//!   seams of about 1e-8;
 //! - for r > 0, no edge of such an obstacle comes closer than r;
 //! - when the space has regions, the middle of every piece lies inside or on
 //!   a region (exact), and for r > 0 the disc stays on the regions. The

@@ -5,7 +5,7 @@
 use super::{num, pt, VERIFIER_CLEARANCE_SLACK};
 use crate::geometry::{
     lerp, orient, point_segment_distance, project_onto_segment, ring_contains,
-    ring_contains_or_touches, ring_edges, segment_meets_rect, segment_segment_distance,
+    ring_contains_or_touches, ring_edges, seam_probe, segment_meets_rect, segment_segment_distance,
     segments_cross, Point, Rect, LENGTH_EPS,
 };
 use crate::problem::{Map, Obstacle, PolygonMap, Problem, Region, SpaceId};
@@ -13,19 +13,6 @@ use crate::problem::{Map, Obstacle, PolygonMap, Problem, Region, SpaceId};
 /// Pieces of the centre line no longer than this (map units) are skipped as
 /// too short to matter.
 const MIN_PIECE_LENGTH: f64 = 1e-12;
-
-/// How far the two seam probes lie beside the middle of a piece of the
-/// centre line, as a fraction of the piece's length (then clamped to
-/// [`SEAM_PROBE_MIN`], [`SEAM_PROBE_MAX`]).
-const SEAM_PROBE_FRACTION: f64 = 1e-3;
-
-/// The nearest (map units) a seam probe comes to the centre line: beyond
-/// rounding.
-const SEAM_PROBE_MIN: f64 = 1e-8;
-
-/// The farthest (map units) a seam probe goes from the centre line: still
-/// right beside the piece.
-const SEAM_PROBE_MAX: f64 = 1e-7;
 
 /// Region sampling: the step along a segment is the radius divided by this,
 /// clamped to [`SAMPLE_STEP_MIN`], [`SAMPLE_STEP_MAX`].
@@ -277,7 +264,7 @@ impl<'a> SpaceCheck<'a> {
             if let Some(b) = self.centre_blocked(m, near) {
                 return Some(self.blocked_at(&b, m));
             }
-            let eps = ((t1 - t0) * len * SEAM_PROBE_FRACTION).clamp(SEAM_PROBE_MIN, SEAM_PROBE_MAX);
+            let eps = seam_probe((t1 - t0) * len);
             let side = |s: f64| Point::new(m.x + s * eps * normal.x, m.y + s * eps * normal.y);
             let (left, right) = (side(1.0), side(-1.0));
             if let (Some(l), Some(r)) = (
