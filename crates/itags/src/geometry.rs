@@ -79,9 +79,20 @@ impl From<Point> for [f64; 2] {
     }
 }
 
+/// `v` as people write it: plain when moderate (`0.5`, `1200`), else in
+/// exponent form (`1e308`, `5e-324`), never hundreds of digits.
+pub fn num(v: f64) -> String {
+    let a = v.abs();
+    if a != 0.0 && !(1e-4..1e7).contains(&a) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
+}
+
 impl std::fmt::Display for Point {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "({}, {})", self.x, self.y)
+        write!(f, "({}, {})", num(self.x), num(self.y))
     }
 }
 
@@ -256,9 +267,14 @@ pub enum RingDefect {
         /// The higher-numbered edge.
         second: usize,
     },
-    /// All points lie on one line, or the enclosed area is within
-    /// [`LENGTH_EPS`] of zero.
+    /// All points lie on one line.
     ZeroArea,
+    /// The enclosed area (square map units) is not zero but at most
+    /// [`LENGTH_EPS`]: too small, or too thin, to work with.
+    TooSmall {
+        /// The area enclosed.
+        area: f64,
+    },
 }
 
 /// Checks that a ring is a simple polygon: at least 3 finite, distinct points,
@@ -311,8 +327,9 @@ pub fn check_ring(ring: &[Point]) -> Result<(), RingDefect> {
             }
         }
     }
-    if signed_area(ring).abs() <= LENGTH_EPS {
-        return Err(RingDefect::ZeroArea);
+    let area = signed_area(ring).abs();
+    if area <= LENGTH_EPS {
+        return Err(RingDefect::TooSmall { area });
     }
     Ok(())
 }
@@ -442,6 +459,11 @@ mod tests {
             check_ring(&ring(&[[0., 0.], [1., 1.], [3., 3.]])),
             Err(RingDefect::ZeroArea)
         );
+        // Not on a line, but a square 1e-5 across encloses 1e-10.
+        assert!(matches!(
+            check_ring(&ring(&[[0., 0.], [1e-5, 0.], [1e-5, 1e-5], [0., 1e-5]])),
+            Err(RingDefect::TooSmall { area }) if (area - 1e-10).abs() < 1e-20
+        ));
     }
 
     #[test]

@@ -165,8 +165,25 @@ fn nsq_prefers_the_shorter_schedule() {
 
 #[test]
 fn unreachable_tasks_are_infeasible_before_any_search() {
-    // The only robot with water starts outside a walled yard holding the fire.
-    let p = parse(serde_json::json!({
+    for (need, words) in [
+        (5.0, "needs water 5, but"),
+        // Not 324 digits.
+        (5e-324, "needs water 5e-324, but"),
+    ] {
+        let outcome = Solver::new(&walled(need), SolveOptions::default()).solve();
+        assert_eq!(outcome.status, Status::Infeasible);
+        let reason = outcome.reason.clone().unwrap();
+        let whole = format!("task \"fire\" {words} the robots that can reach it have only 0");
+        assert!(reason.contains(&whole), "{reason}");
+        assert_eq!(outcome.stats.expanded, 0);
+        assert_eq!(outcome.solution.status, Status::Infeasible);
+    }
+}
+
+/// The only robot with water starts outside a walled yard holding a fire
+/// that needs `need` water.
+fn walled(need: f64) -> Problem {
+    parse(serde_json::json!({
         "format": "itags-problem/1", "name": "walled", "traits": ["water"],
         "map": {"bounds": {"min": [0, 0], "max": [20, 20]}, "obstacles": [
             {"name": "south", "polygon": [[5, 5], [15, 5], [15, 6], [5, 6]], "blocks": ["ground"]},
@@ -176,18 +193,8 @@ fn unreachable_tasks_are_infeasible_before_any_search() {
         ]},
         "species": [{"name": "truck", "traits": {"water": 10}, "speed": 1, "radius": 0.5, "space": "ground"}],
         "robots": [{"name": "t1", "species": "truck", "at": [1, 1]}],
-        "tasks": [{"name": "fire", "requires": {"water": 5}, "duration": 10, "from": [10, 10]}]
-    }));
-    let outcome = Solver::new(&p, SolveOptions::default()).solve();
-    assert_eq!(outcome.status, Status::Infeasible);
-    let reason = outcome.reason.clone().unwrap();
-    assert!(
-        reason
-            .contains("task \"fire\" needs water 5, but the robots that can reach it have only 0"),
-        "{reason}"
-    );
-    assert_eq!(outcome.stats.expanded, 0);
-    assert_eq!(outcome.solution.status, Status::Infeasible);
+        "tasks": [{"name": "fire", "requires": {"water": need}, "duration": 10, "from": [10, 10]}]
+    }))
 }
 
 /// With straight lines a robot may reach a task only by way of another: the

@@ -489,6 +489,63 @@ fn task_requiring_more_than_the_team_has() {
     );
 }
 
+/// Extreme numbers in messages are written as people write them, not as
+/// hundreds of digits (they once were: `requires camera 0.000...0005`),
+/// and a sum over no robot is 0, not -0.
+#[test]
+fn messages_write_extreme_numbers_briefly() {
+    let v = mutated(|v| {
+        v["species"][1]["traits"]["camera"] = json!(1e-300);
+        v["tasks"][1]["requires"]["camera"] = json!(5e-300);
+    });
+    let d = expect_error(
+        &v,
+        "tasks[1].requires.camera",
+        &["requires camera 5e-300, but the whole team has only 1e-300"],
+    );
+    assert!(d.to_string().len() < 200, "{d}");
+    // "photo" is inside the building: only the drone stands there, and it
+    // has no water.
+    let v = mutated(|v| v["tasks"][1]["requires"]["water"] = json!(5));
+    expect_error(
+        &v,
+        "tasks[1].requires.water",
+        &["can stand at the task's from and to have only 0 (the team has 20)"],
+    );
+    // Points too.
+    let v = mutated(|v| v["robots"][0]["at"] = json!([5e-324, 10]));
+    let d = expect_error(
+        &v,
+        "robots[0].at",
+        &["(5e-324, 10)", "leaves the map bounds"],
+    );
+    assert!(d.to_string().len() < 200, "{d}");
+}
+
+/// A polygon that is not on one line but encloses next to nothing is
+/// rejected for what it is, not as "all points on a line".
+#[test]
+fn a_sliver_polygon_is_too_small_not_collinear() {
+    let v = mutated(|v| {
+        v["map"]["obstacles"][0]["polygon"] = json!([
+            [40, 40],
+            [40.00001, 40],
+            [40.00001, 40.00001],
+            [40, 40.00001]
+        ])
+    });
+    let d = expect_error(
+        &v,
+        "map.obstacles[0].polygon",
+        &[
+            "obstacle \"block\"",
+            "encloses only 1.00e-10 square map units",
+            "too small or too thin",
+        ],
+    );
+    assert!(!d.to_string().contains("on a line"), "{d}");
+}
+
 #[test]
 fn solver_options_out_of_range() {
     let v = mutated(|v| {

@@ -3,6 +3,7 @@
 
 use std::collections::{HashMap, VecDeque};
 
+use crate::geometry::num;
 use crate::motion::Motion;
 use crate::problem::traits::{brought, unmet};
 use crate::problem::{PointId, Problem, RobotId, SpeciesId};
@@ -36,9 +37,10 @@ pub(super) fn reachability(problem: &Problem, motion: &Motion, detours: bool) ->
             let have = brought(problem, able.iter().copied(), u) + 0.0;
             if unmet(y.get(t, u), have) > 0.0 {
                 return Some(format!(
-                    "task \"{}\" needs {name} {}, but the robots that can reach it have only {have}",
+                    "task \"{}\" needs {name} {}, but the robots that can reach it have only {}",
                     task.name,
-                    y.get(t, u)
+                    num(y.get(t, u)),
+                    num(have)
                 ));
             }
         }

@@ -7,6 +7,7 @@
 
 use std::time::Instant;
 
+use crate::geometry::num;
 use crate::motion::Motion;
 use crate::problem::traits::{brought, trait_unmet, unmet};
 use crate::problem::{PointId, Problem, RobotId, TaskId};
@@ -179,8 +180,13 @@ impl<'p> Graph<'p> {
             .enumerate()
             .filter_map(|(u, name)| {
                 let (need, have) = (y.get(t, u), brought(self.problem, robots(), u));
-                (unmet(need, have) > 0.0)
-                    .then(|| format!("{name} {} of {need}", (have * 1e9).round() / 1e9))
+                // Moderate amounts to 9 decimals (0.3, not 0.30000000000000004).
+                let shown = if have.abs() >= 1e-4 {
+                    (have * 1e9).round() / 1e9
+                } else {
+                    have + 0.0
+                };
+                (unmet(need, have) > 0.0).then(|| format!("{name} {} of {}", num(shown), num(need)))
             })
             .collect();
         missing.join(", ")

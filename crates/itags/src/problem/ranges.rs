@@ -18,16 +18,7 @@ pub const TRAIT: f64 = 1e12;
 /// Solver times (`time_limit`, `improve`), seconds: about 31 years.
 pub const SECONDS: f64 = 1e9;
 
-/// `v` as people write it: plain when moderate (`0.5`, `1200`), else in
-/// exponent form (`1e308`, `5e-324`).
-pub fn num(v: f64) -> String {
-    let a = v.abs();
-    if a != 0.0 && !(1e-4..1e7).contains(&a) {
-        format!("{v:e}")
-    } else {
-        format!("{v}")
-    }
-}
+pub use crate::geometry::num;
 
 /// Why `v` is outside `[min, max]`, in words (`what` names it), or None.
 /// With `positive`, 0 is outside even when `min` is 0, and with

@@ -564,6 +564,9 @@ fn describe(ring: &[Point], defect: &RingDefect) -> String {
             edge(second)
         ),
         RingDefect::ZeroArea => "it has zero area".to_string(),
+        RingDefect::TooSmall { area } => {
+            format!("it encloses only {area:.2e} square map units (at most 1e-9)")
+        }
     }
 }
 

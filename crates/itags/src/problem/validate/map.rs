@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use super::names::Names;
 use super::{item_name, root, Checker};
-use crate::geometry::{Point, Rect};
+use crate::geometry::{num, Point, Rect};
 use crate::names::UnknownName;
 use crate::problem::diagnostic::{closest, Diagnostic, JsonPath};
 use crate::problem::file::{BoundsSpec, MapObject, MapSpec};
@@ -187,7 +187,7 @@ fn map_file_source(
         c.error(
             Diagnostic::error(
                 path.key("scale"),
-                format!("scale is {scale}; it must be greater than 0"),
+                format!("scale is {}; it must be greater than 0", num(scale)),
             )
             .help("scale multiplies the map file's coordinates, e.g. 0.001 for millimetres"),
         );

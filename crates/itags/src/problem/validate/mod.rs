@@ -339,6 +339,9 @@ impl<'a> Checker<'a> {
                 )
             }
             Err(RingDefect::ZeroArea) => "polygon has zero area (all points on a line)".to_string(),
+            Err(RingDefect::TooSmall { area }) => format!(
+                "polygon encloses only {area:.2e} square map units, at most 1e-9: too small or too thin to keep"
+            ),
         };
         self.error(
             Diagnostic::error(path.key("polygon"), message)

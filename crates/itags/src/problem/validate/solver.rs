@@ -15,7 +15,7 @@ pub(super) fn solver(c: &mut Checker, s: &SolverSpec) {
             c.error(
                 Diagnostic::error(
                     path.key("alpha"),
-                    format!("alpha is {a}; it must lie in [0, 1]"),
+                    format!("alpha is {}; it must lie in [0, 1]", ranges::num(a)),
                 )
                 .help("alpha = 0 searches on APR alone, alpha = 1 on NSQ alone"),
             );

@@ -3,6 +3,7 @@
 
 use super::map::blocked_reason;
 use super::{item_name, root, Checker};
+use crate::geometry::num;
 use crate::problem::diagnostic::Diagnostic;
 use crate::problem::traits::unmet;
 use crate::problem::{Blocked, PointId, PolygonMap, Robot, Site, Species, Task};
@@ -190,6 +191,7 @@ fn capacity(c: &mut Checker, team: &Team, ti: usize, t: &Task, points_ok: bool) 
             .iter()
             .map(|(_, _, s)| s.traits[u])
             .fold(0.0, |a, b| a + b);
+        let (need_text, total_text) = (num(need), num(total));
         // Robots that did not resolve count as the best species, so that
         // the error is certain whatever they turn out to be.
         let best = team
@@ -201,14 +203,14 @@ fn capacity(c: &mut Checker, team: &Team, ti: usize, t: &Task, points_ok: bool) 
         let bound = total + (team.robots - team.members.len()) as f64 * best;
         if unmet(need, bound) > 0.0 {
             let has = if team.complete {
-                format!("has only {total}")
+                format!("has only {total_text}")
             } else {
-                format!("has at most {bound}")
+                format!("has at most {}", num(bound))
             };
             c.error(
                 Diagnostic::error(
                     at,
-                    format!("requires {trait_name} {need}, but the whole team {has}"),
+                    format!("requires {trait_name} {need_text}, but the whole team {has}"),
                 )
                 .item(&item)
                 .help(format!(
@@ -220,18 +222,20 @@ fn capacity(c: &mut Checker, team: &Team, ti: usize, t: &Task, points_ok: bool) 
         if !points_ok || !team.complete {
             continue;
         }
-        let reachable: f64 = team
+        // Folded from +0 (an empty sum of f64 is -0).
+        let reachable = team
             .members
             .iter()
             .filter(|(_, r, _)| stands[r.species.index()])
             .map(|(_, _, s)| s.traits[u])
-            .sum();
+            .fold(0.0, |a, b| a + b);
         if unmet(need, reachable) > 0.0 {
             c.error(
                 Diagnostic::error(
                     at,
                     format!(
-                        "requires {trait_name} {need}, but the robots that can stand at the task's from and to have only {reachable} (the team has {total})"
+                        "requires {trait_name} {need_text}, but the robots that can stand at the task's from and to have only {} (the team has {total_text})",
+                        num(reachable)
                     ),
                 )
                 .item(&item)
