@@ -511,3 +511,40 @@ fn allocation_lower_bounds_on_random_instances() {
         "{checked} checked, {above} above"
     );
 }
+
+/// A deadline stops the tabu search, not the schedule: past it, the
+/// scheduler returns the schedule of its first order, valid, and never
+/// better than the improved one. (ITAGS_S once scheduled a 1003-task
+/// allocation for 0.4 s after a 1 s time limit had passed.)
+#[test]
+fn a_past_deadline_stops_the_tabu_search_with_a_valid_schedule() {
+    let mut improved = 0;
+    for seed in 0..20u64 {
+        let params = RandomProblem {
+            robots: 2,
+            tasks: 25,
+            cells: 5,
+            building_density: 0.3,
+            precedence_density: 0.1,
+            mutex_pairs: 2,
+            ..RandomProblem::default()
+        };
+        let (p, _) = Problem::from_file(&params.generate(seed), None).unwrap();
+        let motion = Motion::new(&p, PlannerKind::Visibility, 0);
+        let a = random_allocation(&p, seed);
+        let full = Scheduler::new(&p, &motion, TabuParams::default());
+        let Ok(best) = full.schedule(&a) else {
+            continue; // unreachable points
+        };
+        let past = Some(std::time::Instant::now());
+        let cut = Scheduler::new(&p, &motion, TabuParams::default()).with_deadline(past);
+        let first = cut.schedule(&a).unwrap();
+        assert!(first.makespan >= best.makespan - 1e-9, "seed {seed}");
+        improved += usize::from(first.makespan > best.makespan + 1e-9);
+        let file = itags::schedule::solution::solution_file(&p, &motion, &a, &first).unwrap();
+        let v = itags::verify(&p, &file);
+        assert!(v.is_empty(), "seed {seed}: {v:#?}");
+    }
+    // The tabu search, when not cut, improved on the first order.
+    assert!(improved >= 5, "only {improved} of 20 improved");
+}

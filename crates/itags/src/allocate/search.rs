@@ -31,7 +31,8 @@ pub(super) fn run(
     clock: Instant,
     progress: impl FnMut(&Progress),
 ) -> SearchOutcome {
-    let scheduler = Scheduler::new(problem, motion, options.tabu);
+    let deadline = options.time_limit.and_then(|t| clock.checked_add(t));
+    let scheduler = Scheduler::new(problem, motion, options.tabu).with_deadline(deadline);
     let search = Search {
         problem,
         options,
@@ -56,7 +57,7 @@ pub(super) fn run(
         last_generated: 0,
         progress,
         last_report: Instant::now(),
-        deadline: options.time_limit.and_then(|t| clock.checked_add(t)),
+        deadline,
         incumbent: None,
     };
     search.run()
@@ -136,7 +137,15 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
             };
             if node.mismatch <= 0.0 {
                 match self.complete(alloc, schedule) {
-                    Some(found) => return (Status::Solved, None, Some(self.improve(found))),
+                    Some(found) => {
+                        // Past the limit, its tabu search was cut short.
+                        if let Some(l) = self.options.time_limit {
+                            if self.clock.elapsed() >= l {
+                                self.stats.stopped_by = Some(time_limit_reached(l));
+                            }
+                        }
+                        return (Status::Solved, None, Some(self.improve(found)));
+                    }
                     None => continue,
                 }
             }

@@ -43,6 +43,7 @@ pub use tabu::optimal_makespan;
 pub use bound::lower_bound;
 pub use estimate::Estimator;
 use instance::Instance;
+use std::time::Instant;
 
 use crate::motion::{Motion, MotionError};
 use crate::problem::{Allocation, Map, Problem, RobotId, TaskId};
@@ -119,6 +120,8 @@ pub struct Scheduler<'a> {
     params: TabuParams,
     /// Mutex partners of each task.
     mutex: Vec<Vec<usize>>,
+    /// When tabu searches stop improving (see [`Scheduler::with_deadline`]).
+    deadline: Option<Instant>,
 }
 
 impl<'a> Scheduler<'a> {
@@ -134,7 +137,22 @@ impl<'a> Scheduler<'a> {
             motion,
             params,
             mutex,
+            deadline: None,
         }
+    }
+
+    /// The same scheduler, whose tabu searches stop at `deadline` with the
+    /// best order found by then: a schedule as valid as any, only less
+    /// improved. A run's time limit then holds even while one large
+    /// allocation is scheduled (ITAGS_S's, of a thousand tasks, took 0.4 s).
+    pub fn with_deadline(mut self, deadline: Option<Instant>) -> Scheduler<'a> {
+        self.deadline = deadline;
+        self
+    }
+
+    /// Whether the deadline has passed.
+    fn past_deadline(&self) -> bool {
+        self.deadline.is_some_and(|d| Instant::now() >= d)
     }
 
     /// The problem this scheduler serves.

@@ -269,7 +269,7 @@ fn search(v: &impl View, sc: &mut Scratch, iterations: usize) -> Result<Schedule
     let mut tabu: Vec<usize> = Vec::new();
     let mut last_gain = 0;
     for it in 0..iterations {
-        if it - last_gain > params.patience {
+        if it - last_gain > params.patience || v.s().past_deadline() {
             break;
         }
         if tabu.is_empty() {
