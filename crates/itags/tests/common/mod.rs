@@ -1,5 +1,8 @@
 //! What several test files share.
 
+pub mod mutate;
+pub mod outcome;
+
 use std::path::PathBuf;
 
 /// The RoboCup Rescue test map in `shared/data` beside the checkout
