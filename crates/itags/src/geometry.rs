@@ -8,6 +8,27 @@ use serde::{Deserialize, Serialize};
 /// Lengths closer than this are treated as equal (map units).
 pub const LENGTH_EPS: f64 = 1e-9;
 
+/// How far beside the middle of a *piece* of a point robot's segment (a
+/// stretch between the places it touches walls) the two probes lie that
+/// tell whether blocked space lies on both sides of it, a seam such as two
+/// touching obstacles or an obstacle touching the bounds. The motion layer
+/// and the verifier both use it, so that they agree on which seams are
+/// closed.
+///
+/// A thousandth of the piece, at least `10 * LENGTH_EPS` so that a probe is
+/// beyond the tolerance of the point tests (a probe within `LENGTH_EPS` of
+/// an obstacle's edge is not inside it), and at most 1e-7; but never more
+/// than an eighth of the piece, so that the probes stay beside it: a longer
+/// probe off a short piece reaches past its ends, and at a corner of the
+/// bounds it would find blocked space on both sides of a piece that leaves
+/// the corner into the open. (So a seam shorter than `8 * LENGTH_EPS` is
+/// below the resolution and may pass as free.)
+pub fn seam_probe(piece: f64) -> f64 {
+    (piece * 1e-3)
+        .clamp(10.0 * LENGTH_EPS, 1e-7)
+        .min(piece / 8.0)
+}
+
 /// A point of the plane, in map units (metres). Files write it as `[x, y]`.
 #[derive(Clone, Copy, Debug, PartialEq, Default, Serialize, Deserialize)]
 #[serde(from = "[f64; 2]", into = "[f64; 2]")]
@@ -58,9 +79,20 @@ impl From<Point> for [f64; 2] {
     }
 }
 
+/// `v` as people write it: plain when moderate (`0.5`, `1200`), else in
+/// exponent form (`1e308`, `5e-324`), never hundreds of digits.
+pub fn num(v: f64) -> String {
+    let a = v.abs();
+    if a != 0.0 && !(1e-4..1e7).contains(&a) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
+}
+
 impl std::fmt::Display for Point {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "({}, {})", self.x, self.y)
+        write!(f, "({}, {})", num(self.x), num(self.y))
     }
 }
 
@@ -235,9 +267,14 @@ pub enum RingDefect {
         /// The higher-numbered edge.
         second: usize,
     },
-    /// All points lie on one line, or the enclosed area is within
-    /// [`LENGTH_EPS`] of zero.
+    /// All points lie on one line.
     ZeroArea,
+    /// The enclosed area (square map units) is not zero but at most
+    /// [`LENGTH_EPS`]: too small, or too thin, to work with.
+    TooSmall {
+        /// The area enclosed.
+        area: f64,
+    },
 }
 
 /// Checks that a ring is a simple polygon: at least 3 finite, distinct points,
@@ -290,8 +327,9 @@ pub fn check_ring(ring: &[Point]) -> Result<(), RingDefect> {
             }
         }
     }
-    if signed_area(ring).abs() <= LENGTH_EPS {
-        return Err(RingDefect::ZeroArea);
+    let area = signed_area(ring).abs();
+    if area <= LENGTH_EPS {
+        return Err(RingDefect::TooSmall { area });
     }
     Ok(())
 }
@@ -421,6 +459,11 @@ mod tests {
             check_ring(&ring(&[[0., 0.], [1., 1.], [3., 3.]])),
             Err(RingDefect::ZeroArea)
         );
+        // Not on a line, but a square 1e-5 across encloses 1e-10.
+        assert!(matches!(
+            check_ring(&ring(&[[0., 0.], [1e-5, 0.], [1e-5, 1e-5], [0., 1e-5]])),
+            Err(RingDefect::TooSmall { area }) if (area - 1e-10).abs() < 1e-20
+        ));
     }
 
     #[test]
