@@ -70,9 +70,9 @@ pub enum MapSpec {
     Object(MapObject),
 }
 
-/// `map` as an object: either an inline map (`bounds`, with optional
-/// `obstacles` and `regions`) or a map file (`file` and `format`, optional
-/// `scale`), never both.
+/// `map` as an object: an inline map (`bounds`, with optional `obstacles`
+/// and `regions`), a map file (`file` and `format`, optional `scale`) or a
+/// ROS map (`ros`, optional `blocks` and `unknown`): one of the three.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct MapObject {
     /// `map.bounds`: the rectangle every free point lies in; required for an
@@ -98,6 +98,19 @@ pub struct MapObject {
     /// millimetres: 0.001). Default 1.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub scale: Option<f64>,
+    /// `map.ros`: path of a ROS `map_server` YAML file (with its PGM or PNG
+    /// image), relative to the problem file's folder; alone or with
+    /// `blocks` and `unknown`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ros: Option<String>,
+    /// `map.blocks`: the spaces a ROS map's blocked cells block; default
+    /// every space.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub blocks: Option<Vec<String>>,
+    /// `map.unknown`: `"blocked"` (the default) or `"free"`: what a ROS
+    /// map's unknown cells are.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub unknown: Option<String>,
 }
 
 /// `map.bounds`: an axis-aligned rectangle, in map units (metres).
@@ -279,7 +292,9 @@ impl<'de> Deserialize<'de> for MapSpec {
         impl<'de> Visitor<'de> for V {
             type Value = MapSpec;
             fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
-                f.write_str(r#""open" or an object with "bounds" (or "file" and "format")"#)
+                f.write_str(
+                    r#""open" or an object with "bounds" (or "file" and "format", or "ros")"#,
+                )
             }
             fn visit_str<E: de::Error>(self, v: &str) -> Result<MapSpec, E> {
                 if v == "open" {

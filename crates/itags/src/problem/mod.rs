@@ -28,8 +28,11 @@ pub mod file;
 mod json;
 mod locate;
 mod network;
+mod outline;
+mod pgm;
 pub mod ranges;
 pub mod robocup;
+pub mod ros;
 mod solver;
 pub mod traits;
 mod validate;
@@ -318,6 +321,25 @@ impl MapFileFormat {
     }
 }
 
+/// How a map file is read, as the problem gives it.
+#[derive(Clone, Debug, PartialEq)]
+pub enum MapSource {
+    /// `{"file": ..., "format": "robocup-gml"}`: a RoboCup Rescue map.
+    RobocupGml {
+        /// `scale` as written (default 1).
+        scale: Option<f64>,
+    },
+    /// `{"ros": ...}`: a ROS `map_server` occupancy grid (YAML and image).
+    Ros {
+        /// `blocks` as written: the spaces its blocked cells block (default
+        /// every space).
+        blocks: Option<Vec<SpaceId>>,
+        /// `unknown` as written: whether unknown cells block (default
+        /// blocked).
+        unknown: Option<ros::UnknownCells>,
+    },
+}
+
 /// The map robots move on (`map`).
 #[derive(Clone, Debug, PartialEq)]
 pub enum Map {
@@ -325,16 +347,14 @@ pub enum Map {
     Open,
     /// Bounds, obstacles and regions written in the problem file.
     Polygons(PolygonMap),
-    /// A map in another file, loaded by the motion layer.
+    /// A map in another file, loaded during validation.
     File {
-        /// As written in the problem.
+        /// As written in the problem (`file`, or `ros`).
         file: String,
         /// Resolved against the problem file's folder.
         path: PathBuf,
-        /// What kind of file it is.
-        format: MapFileFormat,
-        /// As written (default 1).
-        scale: Option<f64>,
+        /// What kind of file it is, and how it is read.
+        source: MapSource,
         /// What the file holds, as bounds, obstacles and regions.
         geometry: PolygonMap,
     },

@@ -5,7 +5,7 @@ use super::file::{
     BoundsSpec, Entries, MapObject, MapSpec, ObstacleSpec, PointSpec, ProblemFile, RegionSpec,
     RobotSpec, SolverSpec, SpeciesSpec, TaskSpec, PROBLEM_FORMAT,
 };
-use super::{Map, Problem, Site, SpaceId, TaskId};
+use super::{Map, MapFileFormat, MapSource, Problem, Site, SpaceId, TaskId};
 
 /// The document that reads back as `p`.
 pub(super) fn to_file(p: &Problem) -> ProblemFile {
@@ -105,19 +105,28 @@ fn map_spec(p: &Problem) -> MapSpec {
                     spaces: r.spaces.iter().map(|&s| space_name(p, s)).collect(),
                 })
                 .collect(),
-            file: None,
-            format: None,
-            scale: None,
+            ..MapObject::default()
         }),
         Map::File {
             file,
-            format,
-            scale,
+            source: MapSource::RobocupGml { scale },
             ..
         } => MapSpec::Object(MapObject {
             file: Some(file.clone()),
-            format: Some(format.name().to_string()),
+            format: Some(MapFileFormat::RobocupGml.name().to_string()),
             scale: *scale,
+            ..MapObject::default()
+        }),
+        Map::File {
+            file,
+            source: MapSource::Ros { blocks, unknown },
+            ..
+        } => MapSpec::Object(MapObject {
+            ros: Some(file.clone()),
+            blocks: blocks
+                .as_ref()
+                .map(|b| b.iter().map(|&s| space_name(p, s)).collect()),
+            unknown: unknown.map(|u| u.name().to_string()),
             ..MapObject::default()
         }),
     }

@@ -9,11 +9,39 @@ use crate::geometry::{Point, Rect};
 use crate::names::UnknownName;
 use crate::problem::diagnostic::{closest, Diagnostic, JsonPath};
 use crate::problem::file::{BoundsSpec, MapObject, MapSpec};
-use crate::problem::{Blocked, Map, MapFileFormat, Obstacle, PolygonMap, Region, SpaceId};
+use crate::problem::{
+    Blocked, Map, MapFileFormat, MapSource, Obstacle, PolygonMap, Region, SpaceId,
+};
 
-/// The map when it has no errors; the part of it sound enough to check
-/// points against; places that a map file defines.
-pub(super) type MapOutcome = (Option<Map>, Option<PolygonMap>, Vec<(String, Point)>);
+/// What the map step found.
+#[derive(Default)]
+pub(super) struct MapOutcome {
+    /// The map, when it has no errors.
+    pub(super) map: Option<Map>,
+    /// The part of it sound enough to check points against (even when other
+    /// parts have errors).
+    pub(super) checkable: Option<PolygonMap>,
+    /// Places that a map file defines.
+    pub(super) places: Vec<(String, Point)>,
+    /// A ROS map's cells, to say which keep a robot from a point.
+    pub(super) grid: Option<super::rosmap::GridCells>,
+}
+
+impl MapOutcome {
+    /// A map with no errors, all of it checkable.
+    pub(super) fn sound(
+        map: Map,
+        geometry: PolygonMap,
+        places: Vec<(String, Point)>,
+    ) -> MapOutcome {
+        MapOutcome {
+            map: Some(map),
+            checkable: Some(geometry),
+            places,
+            grid: None,
+        }
+    }
+}
 
 /// An inline map's obstacles and regions, each with whether its polygon and
 /// spaces are sound.
@@ -73,9 +101,31 @@ pub(super) fn check_point(
 /// regions) even when other parts have errors.
 pub(super) fn map(c: &mut Checker, spec: &MapSpec, base: Option<&Path>) -> MapOutcome {
     let o: &MapObject = match spec {
-        MapSpec::Open => return (Some(Map::Open), None, Vec::new()),
+        MapSpec::Open => {
+            return MapOutcome {
+                map: Some(Map::Open),
+                ..MapOutcome::default()
+            }
+        }
         MapSpec::Object(o) => o,
     };
+    if let Some(ros) = &o.ros {
+        return super::rosmap::ros_map(c, o, ros, base);
+    }
+    for (key, given) in [
+        ("blocks", o.blocks.is_some()),
+        ("unknown", o.unknown.is_some()),
+    ] {
+        if given {
+            c.error(
+                Diagnostic::error(
+                    root().key("map").key(key),
+                    format!("\"{key}\" is only read with a ROS map (\"ros\")"),
+                )
+                .help("add \"ros\": \"map.yaml\", or remove the key"),
+            );
+        }
+    }
     match &o.file {
         Some(file) => map_file(c, o, file, base),
         None => inline_map(c, o),
@@ -87,7 +137,7 @@ pub(super) fn map(c: &mut Checker, spec: &MapSpec, base: Option<&Path>) -> MapOu
 fn map_file(c: &mut Checker, o: &MapObject, file: &str, base: Option<&Path>) -> MapOutcome {
     let path = root().key("map");
     let Some((format, resolved, scale)) = map_file_source(c, o, file, base) else {
-        return (None, None, Vec::new());
+        return MapOutcome::default();
     };
     let loaded = match format {
         MapFileFormat::RobocupGml => crate::problem::robocup::load(&resolved, scale),
@@ -99,7 +149,7 @@ fn map_file(c: &mut Checker, o: &MapObject, file: &str, base: Option<&Path>) -> 
                 Diagnostic::error(path.key("file"), format!("cannot load the map: {e}"))
                     .help("fix the map file or refer to another one"),
             );
-            return (None, None, Vec::new());
+            return MapOutcome::default();
         }
     };
     if let Some(why) = too_far(m.bounds.min).or_else(|| too_far(m.bounds.max)) {
@@ -107,7 +157,7 @@ fn map_file(c: &mut Checker, o: &MapObject, file: &str, base: Option<&Path>) -> 
             Diagnostic::error(path.key("file"), format!("the map's extent: {why}"))
                 .help("scale the map down with \"scale\" (0.001 for millimetres)"),
         );
-        return (None, None, Vec::new());
+        return MapOutcome::default();
     }
     let ground = c.space("ground");
     let geometry = PolygonMap {
@@ -134,11 +184,10 @@ fn map_file(c: &mut Checker, o: &MapObject, file: &str, base: Option<&Path>) -> 
     let map = Map::File {
         file: file.to_string(),
         path: resolved,
-        format,
-        scale: o.scale,
+        source: MapSource::RobocupGml { scale: o.scale },
         geometry: geometry.clone(),
     };
-    (Some(map), Some(geometry), m.places)
+    MapOutcome::sound(map, geometry, m.places)
 }
 
 /// Checks how a map file is referred to: alone, with a known format and a
@@ -165,12 +214,17 @@ fn map_file_source(
     let format = match o.format.as_deref().map(str::parse::<MapFileFormat>) {
         Some(Ok(format)) => Some(format),
         Some(Err(UnknownName { given, known, .. })) => {
+            let help = if given.to_lowercase().contains("ros") {
+                "a ROS map_server map is written \"map\": {\"ros\": \"map.yaml\"}, without \"file\" and \"format\"".to_string()
+            } else {
+                format!("known map formats: {}", known.join(", "))
+            };
             c.error(
                 Diagnostic::error(
                     path.key("format"),
                     format!("unknown map format \"{given}\""),
                 )
-                .help(format!("known map formats: {}", known.join(", "))),
+                .help(help),
             );
             None
         }
@@ -223,7 +277,7 @@ fn inline_map(c: &mut Checker, o: &MapObject) -> MapOutcome {
                 "add \"bounds\": {\"min\": [x, y], \"max\": [x, y]}, or use \"map\": \"open\"",
             ),
         );
-        return (None, None, Vec::new());
+        return MapOutcome::default();
     };
     let far = too_far(b.min).or_else(|| too_far(b.max));
     if let Some(why) = &far {
@@ -339,7 +393,7 @@ fn inline_outcome(
         regions,
     };
     if ok {
-        return (Some(Map::Polygons(full.clone())), Some(full), Vec::new());
+        return MapOutcome::sound(Map::Polygons(full.clone()), full, Vec::new());
     }
     let checkable = bounds_ok.then(|| PolygonMap {
         bounds: full.bounds,
@@ -352,7 +406,10 @@ fn inline_outcome(
             Vec::new()
         },
     });
-    (None, checkable, Vec::new())
+    MapOutcome {
+        checkable,
+        ..MapOutcome::default()
+    }
 }
 
 /// Checks one obstacle or region (`key` is `"obstacles"` or `"regions"`):
@@ -383,7 +440,7 @@ fn area(
 
 /// The spaces an obstacle blocks or a region belongs to; a space no species
 /// moves in is allowed but warned about.
-fn spaces_list(
+pub(super) fn spaces_list(
     c: &mut Checker,
     names: &[String],
     path: JsonPath,
@@ -420,8 +477,19 @@ fn spaces_list(
     Some(out)
 }
 
-/// Why a robot of `radius` moving in `space` cannot stand where `b` says, in words.
-pub(super) fn blocked_reason(map: &PolygonMap, b: Blocked, radius: f64, space: &str) -> String {
+/// Why a robot of `radius` moving in `space` cannot stand at `p` where `b`
+/// says, in words; on a ROS map (`grid`), which cells keep it away.
+pub(super) fn blocked_reason(
+    map: &PolygonMap,
+    grid: Option<&super::rosmap::GridCells>,
+    b: Blocked,
+    p: Point,
+    radius: f64,
+    space: &str,
+) -> String {
+    if let (Blocked::Obstacle(_), Some(g)) = (b, grid) {
+        return g.reason(p, radius);
+    }
     match b {
         Blocked::OutsideBounds if radius > 0.0 => {
             format!("a disc of radius {radius} there leaves the map bounds")

@@ -15,6 +15,7 @@ mod map;
 mod names;
 mod places;
 mod precedence;
+mod rosmap;
 mod solver;
 mod team;
 
@@ -382,7 +383,12 @@ pub(super) fn validate(file: &ProblemFile, base: Option<&Path>) -> Result<Valida
 
     // Species first: their spaces are numbered before obstacles' and regions'.
     let (species, species_names) = items::all_species(&mut c);
-    let (map, polygons, map_places) = map::map(&mut c, &file.map, base);
+    let map::MapOutcome {
+        map,
+        checkable: polygons,
+        places: map_places,
+        grid,
+    } = map::map(&mut c, &file.map, base);
     let bounds = polygons.as_ref().map(|p| p.bounds);
 
     // Places, then every point that refers to them.
@@ -398,7 +404,13 @@ pub(super) fn validate(file: &ProblemFile, base: Option<&Path>) -> Result<Valida
         solver::solver(&mut c, s);
     }
 
-    team::team_checks(&mut c, &species, &robots, &tasks, polygons.as_ref());
+    team::team_checks(
+        &mut c,
+        &species,
+        &robots,
+        &tasks,
+        (polygons.as_ref(), grid.as_ref()),
+    );
 
     let errors = c.diags.iter().any(Diagnostic::is_error);
     let Checker {

@@ -2,6 +2,7 @@
 //! task points, trait capacity, and what is unused.
 
 use super::map::blocked_reason;
+use super::rosmap::GridCells;
 use super::{item_name, root, Checker};
 use crate::problem::diagnostic::Diagnostic;
 use crate::problem::traits::unmet;
@@ -18,6 +19,8 @@ struct Team<'x> {
     /// Whether every robot resolved.
     complete: bool,
     map: Option<&'x PolygonMap>,
+    /// A ROS map's cells, for messages.
+    grid: Option<&'x GridCells>,
 }
 
 impl Team<'_> {
@@ -40,7 +43,7 @@ pub(super) fn team_checks(
     species: &[Option<Species>],
     robots: &[Option<Robot>],
     tasks: &[Option<Task>],
-    map: Option<&PolygonMap>,
+    (map, grid): (Option<&PolygonMap>, Option<&GridCells>),
 ) {
     // Robots whose species and start resolved.
     let members: Vec<(usize, &Robot, &Species)> = robots
@@ -57,6 +60,7 @@ pub(super) fn team_checks(
         members,
         robots: robots.len(),
         map,
+        grid,
     };
 
     starts(c, &team);
@@ -75,7 +79,8 @@ pub(super) fn team_checks(
 fn starts(c: &mut Checker, team: &Team) {
     for &(i, r, s) in &team.members {
         if let (Err(b), Some(m)) = (team.stand(c, s, r.at.point), team.map) {
-            let reason = blocked_reason(m, b, s.radius, &team.space_name(c, s));
+            let p = c.points[r.at.point.index()];
+            let reason = blocked_reason(m, team.grid, b, p, s.radius, &team.space_name(c, s));
             c.error(
                 Diagnostic::error(
                     root().key("robots").index(i).key("at"),
@@ -130,10 +135,12 @@ fn task_points(c: &mut Checker, team: &Team, ti: usize, t: &Task) -> bool {
             .iter()
             .map(|s| {
                 let b = team.stand(c, s, site.point).unwrap_err();
+                let p = c.points[site.point.index()];
+                let space = team.space_name(c, s);
                 format!(
                     "{}: {}",
                     s.name,
-                    blocked_reason(m, b, s.radius, &team.space_name(c, s))
+                    blocked_reason(m, team.grid, b, p, s.radius, &space)
                 )
             })
             .collect();
