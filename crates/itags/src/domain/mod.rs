@@ -5,11 +5,13 @@
 //! map or a RoboCup Rescue map file with its scenario. [`mrta`] is a small
 //! multi-robot benchmark with MILP-proven optima (0/1 skills, an open grid,
 //! optionally a return to a depot). [`random`] makes random valid problems
-//! for tests and benchmarks, [`maps`] the generated maps.
+//! for tests and benchmarks, [`maps`] the generated maps, [`indoor`]
+//! synthetic occupancy grids written as ROS maps.
 
 mod build;
 pub mod emergency;
 pub mod icra2021;
+pub mod indoor;
 mod map_kind;
 pub mod maps;
 pub mod mrta;
