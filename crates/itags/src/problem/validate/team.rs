@@ -232,7 +232,7 @@ fn capacity(c: &mut Checker, team: &Team, ti: usize, t: &Task, points_ok: bool) 
             .iter()
             .filter(|(_, r, _)| stands[r.species.index()])
             .map(|(_, _, s)| s.traits[u])
-            .sum();
+            .fold(0.0, |a, b| a + b);
         if unmet(need, reachable) > 0.0 {
             c.error(
                 Diagnostic::error(
