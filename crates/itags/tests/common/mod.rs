@@ -37,3 +37,5 @@ pub fn random_problem(
         .expect("random problems are valid")
         .0
 }
+
+pub mod grid;
