@@ -48,6 +48,27 @@ fn around_one_square_point_robot_exact() {
 }
 
 #[test]
+fn a_point_in_line_with_a_grown_side_is_reached_along_it() {
+    // Square [4, 6]^2, radius 1: the grown square's top is y = 7 and its
+    // right side x = 7, the mitre node (7, 7) (plus its slack). From (2, 7)
+    // to (7, 6.9) the path runs along the top, then 0.1 down the side: 5.1,
+    // either way. The short last leg lies exactly on the node's tangent
+    // line, which the node's offset slack must not tip into the obstacle
+    // (grid maps line such points up often); around the other side it
+    // would be 12.
+    let v = visibility(FreeSpace::new(
+        bounds(10.0, 10.0),
+        vec![rect(4.0, 4.0, 6.0, 6.0)],
+        vec![],
+        1.0,
+    ));
+    for (a, b) in [(p(2.0, 7.0), p(7.0, 6.9)), (p(7.0, 6.9), p(2.0, 7.0))] {
+        let path = v.plan(a, b).unwrap();
+        assert!((polyline_length(&path) - 5.1).abs() < 1e-6, "{path:?}");
+    }
+}
+
+#[test]
 fn around_one_square_disc_uses_the_grown_square() {
     // Radius 1: the square grows to [3, 7]^2 (mitre corners (3, 7) and (7, 7)).
     // From (1, 5) to (9, 5): |(1,5)-(3,7)| + 4 + |(7,7)-(9,5)| = 4 + 4 sqrt(2).

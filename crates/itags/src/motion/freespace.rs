@@ -35,6 +35,15 @@ const ANGLE_TOLERANCE: f64 = 1e-9;
 /// turn there is at most this (relative to both legs' lengths).
 const STRAIGHT_ON_TOLERANCE: f64 = 1e-12;
 
+/// How far (map units) a corner node may lie from where exact arithmetic
+/// would put it: its offset slack ([`CORNER_OFFSET_SLACK`] on a mitre
+/// offset) and rounding. A line through the node toward a point at distance
+/// d may miss the free sector by this over d radians and still count as
+/// tangent: otherwise a point exactly in line with a wall, at the radius
+/// from it (as on a grid map, where walls line up), could not be reached
+/// along that line.
+const NODE_SLACK: f64 = 1e-6;
+
 /// Pieces of a segment no longer than this fraction of it (a parameter in
 /// [0, 1], not a length) are skipped as too short to matter.
 const MIN_PIECE_FRACTION: f64 = 1e-12;
@@ -158,10 +167,28 @@ impl Corner {
     /// Whether the line through the corner with direction `theta` is tangent
     /// to the blocked space (does not cut into it) at the corner.
     pub fn tangent(&self, theta: f64) -> bool {
+        self.tangent_within(theta, ANGLE_TOLERANCE)
+    }
+
+    /// Whether the line through the corner and `q` is tangent at the
+    /// corner, allowing for the node's own slack ([`NODE_SLACK`]).
+    pub fn tangent_to(&self, q: Point) -> bool {
+        let theta = (q.y - self.at.y).atan2(q.x - self.at.x);
+        self.tangent_within(theta, Corner::tolerance(self.at.distance(q)))
+    }
+
+    /// The angle (radians) by which a line through a node toward a point
+    /// `distance` away may miss its free sector: [`ANGLE_TOLERANCE`] and the
+    /// node's slack seen from there.
+    pub(super) fn tolerance(distance: f64) -> f64 {
+        ANGLE_TOLERANCE + NODE_SLACK / distance
+    }
+
+    /// [`Corner::tangent`] with a tolerance of `tolerance` radians.
+    pub(super) fn tangent_within(&self, theta: f64, tolerance: f64) -> bool {
         let inside = |a: f64| {
             let off = (a - self.sector_start).rem_euclid(std::f64::consts::TAU);
-            off <= self.sector_width + ANGLE_TOLERANCE
-                || off >= std::f64::consts::TAU - ANGLE_TOLERANCE
+            off <= self.sector_width + tolerance || off >= std::f64::consts::TAU - tolerance
         };
         inside(theta) && inside(theta + std::f64::consts::PI)
     }
@@ -182,7 +209,11 @@ impl Corner {
         move |after: Point| {
             let d2 = after.minus(at);
             let turn = d1.x * d2.y - d1.y * d2.x;
-            turn.abs() <= STRAIGHT_ON_TOLERANCE * len1 * d2.dot(d2).sqrt() || (turn > 0.0) == left
+            let len2 = d2.dot(d2).sqrt();
+            // The node's slack turns a line through it by up to NODE_SLACK
+            // over each leg's length.
+            let straight = STRAIGHT_ON_TOLERANCE * len1 * len2 + NODE_SLACK * (len1 + len2);
+            turn.abs() <= straight || (turn > 0.0) == left
         }
     }
 }

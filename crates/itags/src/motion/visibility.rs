@@ -14,7 +14,7 @@
 use std::sync::{Arc, OnceLock};
 
 use super::astar::lazy_astar;
-use super::freespace::FreeSpace;
+use super::freespace::{Corner, FreeSpace};
 use super::roadmap::LazyGraph;
 use super::{endpoints, MotionError, SpacePlanner};
 use crate::geometry::Point;
@@ -57,9 +57,13 @@ impl Visibility {
             for i in 0..corners.len() {
                 for j in i + 1..corners.len() {
                     let (a, b) = (corners[i], corners[j]);
-                    let theta = angle(a.at, b.at);
-                    if a.at != b.at && a.tangent(theta) && b.tangent(theta) {
-                        pairs.push((i, j, a.at.distance(b.at)));
+                    let (theta, d) = (angle(a.at, b.at), a.at.distance(b.at));
+                    let tolerance = Corner::tolerance(d);
+                    if d > 0.0
+                        && a.tangent_within(theta, tolerance)
+                        && b.tangent_within(theta, tolerance)
+                    {
+                        pairs.push((i, j, d));
                     }
                 }
             }
@@ -89,14 +93,14 @@ impl SpacePlanner for Visibility {
             |u, parent, out| {
                 if u == start {
                     for (j, c) in corners.iter().enumerate() {
-                        if c.tangent(angle(c.at, from)) {
+                        if c.tangent_to(from) {
                             out.push((j, from.distance(c.at), false));
                         }
                     }
                 } else if u < n {
                     let first = out.len();
                     g.neighbours(u, out);
-                    if corners[u].tangent(angle(corners[u].at, to)) {
+                    if corners[u].tangent_to(to) {
                         out.push((goal, corners[u].at.distance(to), false));
                     }
                     // A shortest path bends at a corner only around it: keep
