@@ -631,7 +631,7 @@ fn paths_are_no_longer_than_grid_paths_and_verify() {
             Problem::parse(&text, Some(&dir)).unwrap_or_else(|r| panic!("{}", r.render(None)));
         let motion = Motion::new(&p, PlannerKind::Visibility, 0);
         let space = motion.free_space(SpeciesId(0));
-        for _ in 0..15 {
+        for _ in 0..20 {
             let (from, to) = (
                 part[rng.gen_range(0..part.len())],
                 part[rng.gen_range(0..part.len())],
@@ -648,17 +648,67 @@ fn paths_are_no_longer_than_grid_paths_and_verify() {
                 );
                 k = parent[k];
             }
-            let path = motion
-                .plan(SpeciesId(0), a, b)
-                .unwrap_or_else(|e| panic!("radius {radius}: {a} -> {b}: {e}"));
-            let length = polyline_length(&path);
-            assert!(
-                length <= dist[to] + 1e-9,
-                "radius {radius}: {a} -> {b}: itags {length} > grid {}",
-                dist[to]
+            // Cell centres, and the cells' lower-left corners, which lie in
+            // line with walls (a corner is within 0.71 cells of its centre).
+            let corner = |q: Point| Point::new(q.x - res / 2.0, q.y - res / 2.0);
+            for (a, b, slack) in [(a, b, 0.0), (corner(a), corner(b), res * 2f64.sqrt())] {
+                let plan = |from: Point, to: Point| {
+                    let path = motion
+                        .plan(SpeciesId(0), from, to)
+                        .unwrap_or_else(|e| panic!("radius {radius}: {from} -> {to}: {e}"));
+                    itags::solution::verify::check_path(&p, SpeciesId(0), &path)
+                        .unwrap_or_else(|v| panic!("radius {radius}: {from} -> {to}: {v:?}"));
+                    polyline_length(&path)
+                };
+                let (there, back) = (plan(a, b), plan(b, a));
+                assert!(
+                    there <= dist[to] + slack + 1e-9,
+                    "radius {radius}: {a} -> {b}: itags {there} > grid {}",
+                    dist[to]
+                );
+                assert!(
+                    (there - back).abs() < 1e-6,
+                    "radius {radius}: {a} <-> {b}: {there} one way, {back} back"
+                );
+            }
+        }
+        // Points exactly in line with the grown walls, a few cells from a
+        // corner node (where the node's own slack once tipped the line into
+        // the obstacle): paths between them are as long either way.
+        let ideal = |v: f64| (v / res).round() * res;
+        let aligned: Vec<Point> = space
+            .corners()
+            .iter()
+            .enumerate()
+            .filter(|(k, _)| k % 5 == 0)
+            .flat_map(|(k, c)| {
+                let d = (1 + k % 4) as f64 * res;
+                let (x, y) = (ideal(c.at.x), ideal(c.at.y));
+                [Point::new(x, y - d), Point::new(x + d, y)]
+            })
+            .filter(|&q| space.point_free(q))
+            .take(40)
+            .collect();
+        for w in aligned.windows(2) {
+            let (there, back) = (
+                motion.plan(SpeciesId(0), w[0], w[1]),
+                motion.plan(SpeciesId(0), w[1], w[0]),
             );
-            itags::solution::verify::check_path(&p, SpeciesId(0), &path)
-                .unwrap_or_else(|v| panic!("radius {radius}: {a} -> {b}: {v:?}"));
+            match (there, back) {
+                (Ok(t), Ok(b)) => assert!(
+                    (polyline_length(&t) - polyline_length(&b)).abs() < 1e-6,
+                    "radius {radius}: {} <-> {}: {t:?} one way, {b:?} back",
+                    w[0],
+                    w[1]
+                ),
+                (t, b) => assert_eq!(
+                    t.is_ok(),
+                    b.is_ok(),
+                    "radius {radius}: {} <-> {}: {t:?} / {b:?}",
+                    w[0],
+                    w[1]
+                ),
+            }
         }
     }
 }
