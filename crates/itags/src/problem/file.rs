@@ -61,6 +61,8 @@ pub struct ProblemFile {
 
 /// `"open"` or an object; which object keys make sense together is checked
 /// by validation.
+// One per problem, so the size of the object variant costs nothing.
+#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Debug, PartialEq)]
 pub enum MapSpec {
     /// `"map": "open"`: no bounds and no obstacles; every straight line is a

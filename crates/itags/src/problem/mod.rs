@@ -29,7 +29,6 @@ mod json;
 mod locate;
 mod network;
 mod outline;
-mod pgm;
 pub mod ranges;
 pub mod robocup;
 pub mod ros;

@@ -54,8 +54,8 @@ pub(super) fn outlines(
         next: 1,
     };
     let mut work: Vec<Vec<u32>> = Vec::new();
-    for i in 0..blocked.len() {
-        if blocked[i] && grid.label[i] == 0 {
+    for (i, &b) in blocked.iter().enumerate() {
+        if b && grid.label[i] == 0 {
             let label = grid.fresh();
             work.push(grid.flood(i as u32, label, |_| true, 0));
         }

@@ -12,10 +12,10 @@ use itags::geometry::Point;
 use itags::problem::ros::{OccupancyGrid, UnknownCells};
 
 /// The cells whose centre is at least `reach` from every blocked cell and
-/// from the grid's edge (row-major from the bottom). With `reach` = radius
-/// + 1.5 cells, the segment between two such cells that are 8-neighbours
-/// keeps the radius from the obstacle polygons, which may lie up to half a
-/// cell beyond the cells.
+/// from the grid's edge (row-major from the bottom). With `reach` the
+/// radius plus 1.5 cells, the segment between two such cells that are
+/// 8-neighbours keeps the radius from the obstacle polygons, which may lie
+/// up to half a cell beyond the cells.
 pub fn clear_cells(grid: &OccupancyGrid, unknown: UnknownCells, reach: f64) -> Vec<bool> {
     let (w, h, res) = (grid.width, grid.height, grid.resolution);
     let blocked = grid.blocked(unknown);

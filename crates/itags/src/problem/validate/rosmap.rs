@@ -2,7 +2,7 @@
 //! read, the blocked cells become obstacles of the spaces they block; and,
 //! for messages, which cells keep a robot from a point.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use super::map::{spaces_list, too_far, MapOutcome};
 use super::{root, Checker};
@@ -94,14 +94,18 @@ impl GridCells {
     }
 }
 
-/// A ROS map: alone in `map` (with optional `blocks` and `unknown`), read,
-/// and its blocked cells as obstacles.
-pub(super) fn ros_map(
+/// How the problem gives a ROS map: `blocks` and `unknown` as written,
+/// and the YAML file's path.
+type RosOptions = (Option<Vec<SpaceId>>, Option<UnknownCells>, PathBuf);
+
+/// Checks how a ROS map is referred to: alone in `map`, with sound
+/// `blocks` and `unknown`, and existing.
+fn ros_options(
     c: &mut Checker,
     o: &MapObject,
     file: &str,
     base: Option<&Path>,
-) -> MapOutcome {
+) -> Option<RosOptions> {
     let path = root().key("map");
     let mut ok = true;
     if o.file.is_some()
@@ -154,9 +158,21 @@ pub(super) fn ros_map(
         );
         ok = false;
     }
-    if !ok {
+    ok.then_some((blocks, unknown, resolved))
+}
+
+/// A ROS map: read, and its blocked cells as obstacles of the spaces they
+/// block (`blocks`, default every space).
+pub(super) fn ros_map(
+    c: &mut Checker,
+    o: &MapObject,
+    file: &str,
+    base: Option<&Path>,
+) -> MapOutcome {
+    let path = root().key("map");
+    let Some((blocks, unknown, resolved)) = ros_options(c, o, file, base) else {
         return MapOutcome::default();
-    }
+    };
     let grid = match ros::load(&resolved) {
         Ok(grid) => grid,
         Err(e) => {

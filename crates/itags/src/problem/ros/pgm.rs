@@ -6,7 +6,7 @@
 //! samples row by row from the top. `P5` samples are one byte each, or two
 //! (most significant first) when the maximum value exceeds 255.
 
-use super::ros::Image;
+use super::Image;
 
 /// Whether `bytes` start like a PGM file this module reads.
 pub(super) fn is_pgm(bytes: &[u8]) -> bool {
@@ -112,7 +112,7 @@ pub(super) fn parse(bytes: &[u8]) -> Result<Image, PgmError> {
             format!("the image is {width} x {height} with maximum value {max}; none may be 0"),
         ));
     }
-    super::ros::check_pixels(width, height)
+    super::check_pixels(width, height)
         .map_err(|message| (Some(line_of(bytes, fields.at)), message))?;
     let n = width * height;
     let samples = if binary {
