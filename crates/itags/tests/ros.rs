@@ -402,6 +402,39 @@ fn image_errors_name_the_file() {
     assert!(message.starts_with("m.png: bad PNG"), "{message}");
 }
 
+#[test]
+fn any_bytes_give_an_image_or_an_error_never_a_panic() {
+    let mut valid_pgm = b"P5 4 3 255\n".to_vec();
+    valid_pgm.extend([0, 205, 254, 90, 1, 2, 3, 4, 5, 6, 7, 8]);
+    let valid_png = png(3, 2, png::ColorType::Rgba, png::BitDepth::Sixteen, &[7; 48]);
+    let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(9);
+    for round in 0..400 {
+        let mut bytes = if round % 2 == 0 {
+            valid_pgm.clone()
+        } else {
+            valid_png.clone()
+        };
+        // Cut short, then change a few bytes.
+        bytes.truncate(rng.gen_range(0..=bytes.len()));
+        for _ in 0..rng.gen_range(0..4) {
+            if !bytes.is_empty() {
+                let k = rng.gen_range(0..bytes.len());
+                bytes[k] = rng.gen();
+            }
+        }
+        if let Ok(image) = decode_image(&bytes, "x") {
+            let g = to_grid(&meta(MapMode::Scale, false), &image);
+            assert_eq!(g.data.len(), image.width * image.height);
+        }
+        let alphabet = b"ab:#[], '\"\n -0.5e\t";
+        let text: String = (0..rng.gen_range(0..80))
+            .map(|_| alphabet[rng.gen_range(0..alphabet.len())] as char)
+            .collect();
+        let _ = read_yaml(&format!("{GOOD}{text}"), "x");
+        let _ = read_yaml(&text, "x");
+    }
+}
+
 /// A map in `dir` from text rows (top first; `#` occupied, `?` unknown,
 /// `.` free) with 1 m cells and its lower-left corner at the origin.
 fn map_file(dir: &Path, rows: &[&str]) -> PathBuf {

@@ -6,7 +6,7 @@
 use std::path::{Component, Path, PathBuf};
 use std::sync::Arc;
 
-use crate::problem::file::{MapObject, MapSpec, ProblemFile};
+use crate::problem::file::{MapSpec, ProblemFile};
 use crate::problem::robocup::{self, RobocupError, RobocupMap};
 
 /// The map a generated problem is set on.
@@ -110,7 +110,8 @@ impl RobocupMapFile {
     }
 }
 
-/// Rewrites the map file a problem refers to (if any) so that it is
+/// Rewrites the map file a problem refers to (if any: `file`, or a ROS
+/// map's `ros`) so that it is
 /// relative to `dir`, the folder the problem is written to: paths in
 /// problem files are relative to the problem's folder. The map path is read
 /// as it stands now (relative to the current folder, or absolute); `dir`
@@ -125,10 +126,10 @@ impl RobocupMapFile {
 /// assert_eq!(file, before, "an inline map has no file to rebase");
 /// ```
 pub fn rebase_map_file(file: &mut ProblemFile, dir: &Path) -> std::io::Result<()> {
-    let MapSpec::Object(MapObject {
-        file: Some(map), ..
-    }) = &mut file.map
-    else {
+    let MapSpec::Object(o) = &mut file.map else {
+        return Ok(());
+    };
+    let Some(map) = o.file.as_mut().or(o.ros.as_mut()) else {
         return Ok(());
     };
     let target = Path::new(map.as_str()).canonicalize()?;

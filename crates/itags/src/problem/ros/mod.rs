@@ -290,6 +290,7 @@ pub(super) fn format_error(
 /// Checks an image's size against [`MAX_PIXELS`].
 pub(super) fn check_pixels(width: usize, height: usize) -> Result<(), String> {
     match width.checked_mul(height) {
+        Some(0) => Err(format!("the image is {width} x {height} pixels: empty")),
         Some(n) if n <= MAX_PIXELS => Ok(()),
         _ => Err(format!(
             "the image is {width} x {height} pixels; at most {MAX_PIXELS} pixels are read"
