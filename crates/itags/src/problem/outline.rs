@@ -352,7 +352,7 @@ fn roles(steps: &[Step]) -> Vec<Role> {
     let turning: Vec<usize> = (0..n)
         .filter(|&i| steps[i].dir != steps[(i + n - 1) % n].dir)
         .collect();
-    // The sense of each turn (true: left) and the steps since the last.
+    // Whether the outline turns left (counter-clockwise) at vertex i.
     let left = |i: usize| steps[i].dir == (steps[(i + n - 1) % n].dir + 1) % 4;
     let mut roles = vec![Role::Dropped; 2 * n];
     for i in 0..n {
