@@ -37,11 +37,13 @@ struct Tally {
 /// Reads `text`; an accepted problem must write and read back equal, a
 /// rejected one must come with an error.
 fn check(text: &str, tally: &mut Tally) {
-    match Problem::parse(text, None) {
+    // Map files (examples/ros-depot.json's) are relative to the examples.
+    let base = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../examples");
+    match Problem::parse(text, Some(&base)) {
         Ok((p, _)) => {
             tally.accepted += 1;
             let (back, _) =
-                Problem::parse(&p.to_json(), None).expect("accepted problem reads back");
+                Problem::parse(&p.to_json(), Some(&base)).expect("accepted problem reads back");
             assert_eq!(back, p);
         }
         Err(report) => {
