@@ -18,10 +18,11 @@ fn examples() -> Vec<PathBuf> {
     files
 }
 
-/// Writes `p`, reads it back, and checks both the problem and the text.
-fn assert_round_trip(p: &Problem) {
+/// Writes `p`, reads it back (map files relative to `base`), and checks
+/// both the problem and the text.
+fn assert_round_trip_in(p: &Problem, base: Option<&std::path::Path>) {
     let text = p.to_json();
-    let (back, _) = Problem::parse(&text, None).unwrap_or_else(|r| {
+    let (back, _) = Problem::parse(&text, base).unwrap_or_else(|r| {
         panic!(
             "written problem does not read back:\n{}\n{text}",
             r.render(None)
@@ -29,6 +30,11 @@ fn assert_round_trip(p: &Problem) {
     });
     assert_eq!(&back, p);
     assert_eq!(back.to_json(), text, "writing is not stable");
+}
+
+/// [`assert_round_trip_in`] for a problem without map files.
+fn assert_round_trip(p: &Problem) {
+    assert_round_trip_in(p, None);
 }
 
 #[test]
@@ -42,7 +48,7 @@ fn examples_validate_without_warnings_and_round_trip() {
         let (p, warnings) = Problem::load(&path)
             .unwrap_or_else(|r| panic!("{} is invalid:\n{}", path.display(), r.render(None)));
         assert!(warnings.is_empty(), "{}: {warnings:?}", path.display());
-        assert_round_trip(&p);
+        assert_round_trip_in(&p, path.parent());
     }
 }
 
