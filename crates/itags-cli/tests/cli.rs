@@ -1,11 +1,10 @@
 //! The `itags` binary as a user runs it.
 
-use std::path::PathBuf;
-use std::process::Command;
+mod common;
 
-fn itags() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_itags"))
-}
+use common::itags;
+
+use std::path::PathBuf;
 
 fn examples() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../examples")

@@ -1,11 +1,10 @@
 //! `itags import` as a user runs it.
 
-use std::path::PathBuf;
-use std::process::Command;
+mod common;
 
-fn itags() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_itags"))
-}
+use common::itags;
+
+use std::path::PathBuf;
 
 #[test]
 fn import_mrta_writes_a_problem_that_solves_to_the_published_optimum() {

@@ -1,12 +1,11 @@
 //! The `itags` binary on a problem with a ROS map (examples/ros-depot.json
 //! on examples/maps/ros-depot): validate, solve, verify, path, render.
 
-use std::path::PathBuf;
-use std::process::Command;
+mod common;
 
-fn itags() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_itags"))
-}
+use common::itags;
+
+use std::path::PathBuf;
 
 fn depot() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../examples/ros-depot.json")

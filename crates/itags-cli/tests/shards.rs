@@ -1,13 +1,13 @@
 //! `experiment --shard K/N` and `report FILE...`: shards that together are
 //! the whole experiment, and merging their files.
 
+mod common;
+
+use common::itags;
+
 use std::collections::BTreeSet;
 use std::path::Path;
 use std::process::Command;
-
-fn itags() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_itags"))
-}
 
 /// The (problem, configuration, makespan) of every record in `path`.
 fn runs(path: &Path) -> Vec<(String, String, String)> {
@@ -29,22 +29,10 @@ fn runs(path: &Path) -> Vec<(String, String, String)> {
 fn three_shards_are_the_whole_experiment_and_merge_back() {
     let dir = std::env::temp_dir().join(format!("itags-cli-shards-{}", std::process::id()));
     let problems = dir.join("problems");
-    let gen = itags()
-        .args([
-            "generate",
-            "icra2021",
-            "--count",
-            "5",
-            "--robots",
-            "6..8",
-            "--tasks",
-            "12..20",
-            "--out-dir",
-        ])
-        .arg(&problems)
-        .output()
-        .unwrap();
-    assert!(gen.status.success());
+    common::generated(
+        &problems,
+        &["--count", "5", "--robots", "6..8", "--tasks", "12..20"],
+    );
     let run = |out: &Path, shard: Option<&str>| {
         let mut c = itags();
         c.args([
@@ -169,12 +157,7 @@ fn three_shards_are_the_whole_experiment_and_merge_back() {
 fn an_interrupt_says_how_many_runs_were_saved() {
     let dir = std::env::temp_dir().join(format!("itags-cli-interrupt-{}", std::process::id()));
     let problems = dir.join("problems");
-    let gen = itags()
-        .args(["generate", "icra2021", "--count", "20", "--out-dir"])
-        .arg(&problems)
-        .output()
-        .unwrap();
-    assert!(gen.status.success());
+    common::generated(&problems, &["--count", "20"]);
     let results = dir.join("r.jsonl");
     // Pure NSQ runs to its 0.5 s limit: 20 runs take 10 s.
     let child = itags()
@@ -219,22 +202,10 @@ fn an_interrupt_says_how_many_runs_were_saved() {
 fn slurm_scripts_run_as_shards_and_merge_to_the_whole_experiment() {
     let dir = std::env::temp_dir().join(format!("itags-cli-slurm-{}", std::process::id()));
     let problems = dir.join("problems");
-    let gen = itags()
-        .args([
-            "generate",
-            "icra2021",
-            "--count",
-            "6",
-            "--robots",
-            "6..8",
-            "--tasks",
-            "12..16",
-            "--out-dir",
-        ])
-        .arg(&problems)
-        .output()
-        .unwrap();
-    assert!(gen.status.success());
+    common::generated(
+        &problems,
+        &["--count", "6", "--robots", "6..8", "--tasks", "12..16"],
+    );
     let experiment = |extra: &[&str], out: &Path| {
         let o = itags()
             .args([
