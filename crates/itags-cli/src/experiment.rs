@@ -353,7 +353,14 @@ fn read_all(files: &[PathBuf]) -> Result<itags::experiment::Results, String> {
     Ok(read)
 }
 
-pub fn report(results: &[PathBuf], baseline: &str, out: Option<&std::path::Path>) -> ExitCode {
+/// The configuration a report compares with unless told otherwise.
+const DEFAULT_BASELINE: &str = "itags-a0.5";
+
+pub fn report(
+    results: &[PathBuf],
+    baseline: Option<&str>,
+    out: Option<&std::path::Path>,
+) -> ExitCode {
     let read = match read_all(results) {
         Ok(r) => r,
         Err(e) => return fail(e),
@@ -367,15 +374,27 @@ pub fn report(results: &[PathBuf], baseline: &str, out: Option<&std::path::Path>
     if records.is_empty() {
         return fail(format!("{named} holds no result records"));
     }
-    if !records.iter().any(|r| r.config == baseline) {
-        let mut have: Vec<&str> = records.iter().map(|r| r.config.as_str()).collect();
-        have.sort_unstable();
-        have.dedup();
-        return usage(&format!(
-            "no run of the baseline configuration \"{baseline}\" in {named}; it has {}: choose one with --baseline",
-            have.join(", ")
-        ));
-    }
+    let has = |c: &str| records.iter().any(|r| r.config == c);
+    let baseline = match baseline {
+        Some(b) if has(b) => b.to_string(),
+        None if has(DEFAULT_BASELINE) => DEFAULT_BASELINE.to_string(),
+        None => {
+            // Without the default (a custom experiment), its first one.
+            let first = records[0].config.clone();
+            say!("{named} has no {DEFAULT_BASELINE}: comparing with {first} (choose with --baseline)");
+            first
+        }
+        Some(b) => {
+            let mut have: Vec<&str> = records.iter().map(|r| r.config.as_str()).collect();
+            have.sort_unstable();
+            have.dedup();
+            return usage(&format!(
+                "no run of the baseline configuration \"{b}\" in {named}; it has {}: choose one with --baseline",
+                have.join(", ")
+            ));
+        }
+    };
+    let baseline = baseline.as_str();
     let text = itags::experiment::report(&records, baseline);
     out_raw!("{text}");
     if let Some(dir) = out {

@@ -205,9 +205,10 @@ enum Command {
         /// once; two different records of one run are refused).
         #[arg(required = true)]
         results: Vec<PathBuf>,
-        /// The configuration others are compared with (default: itags-a0.5).
-        #[arg(long, default_value = "itags-a0.5")]
-        baseline: String,
+        /// The configuration others are compared with (default: itags-a0.5,
+        /// else the file's first configuration).
+        #[arg(long)]
+        baseline: Option<String>,
         /// Also write report.md and the figures (SVG and PNG) to this folder.
         #[arg(long, alias = "out")]
         out_dir: Option<PathBuf>,
@@ -422,7 +423,7 @@ fn main() -> ExitCode {
             results,
             baseline,
             out_dir,
-        } => experiment::report(&results, &baseline, out_dir.as_deref()),
+        } => experiment::report(&results, baseline.as_deref(), out_dir.as_deref()),
         Command::Experiment {
             action: Some(ExperimentAction::Merge { files, output }),
             ..

@@ -195,6 +195,11 @@ fn an_interrupt_says_how_many_runs_were_saved() {
         stderr.contains(&format!("interrupted: {saved} of 20 runs saved in")),
         "{stderr}"
     );
+    // A custom experiment without the default baseline: the report compares
+    // with its first configuration, and says so.
+    let report = itags().arg("report").arg(&results).output().unwrap();
+    assert!(report.status.success());
+    assert!(String::from_utf8_lossy(&report.stderr).contains("comparing with itags-a1"));
     std::fs::remove_dir_all(&dir).ok();
 }
 
