@@ -28,6 +28,14 @@ pub fn fail(msg: String) -> ExitCode {
     ExitCode::from(EXIT_INVALID)
 }
 
+/// `path` made absolute (for scripts that run elsewhere), as text.
+pub fn absolute(path: &std::path::Path) -> String {
+    std::path::absolute(path)
+        .unwrap_or_else(|_| path.to_path_buf())
+        .display()
+        .to_string()
+}
+
 /// Prints a usage error and gives its exit status.
 pub fn usage(msg: &str) -> ExitCode {
     say!("error: {msg}");

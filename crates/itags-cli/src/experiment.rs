@@ -78,12 +78,17 @@ pub fn experiment(
         };
         say!("{first}{others}: {text}");
     }
+    // Every run in a fixed order, and its cost for sharding: its
+    // problem's size.
+    let all: Vec<(usize, &Config)> = (0..problems.len())
+        .flat_map(|i| configs.iter().map(move |c| (i, c)))
+        .collect();
+    let costs: Vec<f64> = all
+        .iter()
+        .map(|&(i, _)| (problems[i].1.robots().len() * problems[i].1.tasks().len()) as f64)
+        .collect();
     if let Some(cluster) = cluster {
-        let sizes: Vec<f64> = problems
-            .iter()
-            .map(|(_, p)| (p.robots().len() * p.tasks().len()) as f64)
-            .collect();
-        return write_slurm(&cluster, suite, &sizes, configs.len(), out, &limits, jobs);
+        return write_slurm(&cluster, suite, &costs, out, &limits, jobs);
     }
     let records = match resume(out) {
         Ok(r) => r,
@@ -94,22 +99,13 @@ pub fn experiment(
     let mut runs: Vec<(usize, &Config)> = Vec::new();
     let mut differ: Vec<String> = Vec::new();
     let mut done = 0;
-    // Every run in a fixed order, then this shard's share of them.
-    let all: Vec<(usize, &Config)> = (0..problems.len())
-        .flat_map(|i| configs.iter().map(move |c| (i, c)))
-        .collect();
+    // This shard's share of the runs.
     let mine: Vec<bool> = match shard {
         None => vec![true; all.len()],
-        Some((k, n)) => {
-            let costs: Vec<f64> = all
-                .iter()
-                .map(|&(i, _)| (problems[i].1.robots().len() * problems[i].1.tasks().len()) as f64)
-                .collect();
-            itags::experiment::shards(&costs, n)
-                .into_iter()
-                .map(|s| s == k)
-                .collect()
-        }
+        Some((k, n)) => itags::experiment::shards(&costs, n)
+            .into_iter()
+            .map(|s| s == k)
+            .collect(),
     };
     for (&(i, c), _) in all.iter().zip(&mine).filter(|(_, &m)| m) {
         let (name, problem) = &problems[i];
@@ -226,32 +222,21 @@ pub struct Cluster {
     pub arguments: Vec<String>,
 }
 
-/// Writes the Slurm scripts of an experiment of `configs` configurations
-/// over problems of `sizes` (robots x tasks) and says how to submit them.
+/// Writes the Slurm scripts of an experiment whose runs cost `costs` (see
+/// [`itags::experiment::shards`]) and says how to submit them.
 fn write_slurm(
     cluster: &Cluster,
     suite: Suite,
-    sizes: &[f64],
-    configs: usize,
+    costs: &[f64],
     out: &std::path::Path,
     limits: &RunLimits,
     jobs: usize,
 ) -> ExitCode {
-    let costs: Vec<f64> = sizes
-        .iter()
-        .flat_map(|&s| std::iter::repeat_n(s, configs))
-        .collect();
     let shards = cluster.shards.min(costs.len().max(1));
     let mut per_shard = vec![0usize; shards];
-    for s in itags::experiment::shards(&costs, shards) {
+    for s in itags::experiment::shards(costs, shards) {
         per_shard[s] += 1;
     }
-    let absolute = |p: &std::path::Path| {
-        std::path::absolute(p)
-            .unwrap_or_else(|_| p.to_path_buf())
-            .display()
-            .to_string()
-    };
     let itags = std::env::current_exe()
         .map(|p| p.display().to_string())
         .unwrap_or_else(|_| "itags".to_string());
@@ -345,12 +330,20 @@ fn read_all(files: &[PathBuf]) -> Result<itags::experiment::Results, String> {
         .map(|(n, t)| (n.as_str(), t.as_str()))
         .collect();
     let read = itags::experiment::merge(&named)?;
-    for (line, _, why) in &read.damaged {
-        // `why` starts with the file's name.
-        let (file, why) = why.split_once(": ").unwrap_or(("", why));
-        say!("{file}:{line}: warning: not a result record ({why}); skipped");
-    }
+    warn_damaged(&read.damaged);
     Ok(read)
+}
+
+/// Says of each damaged line that it is skipped.
+fn warn_damaged(damaged: &[itags::experiment::Damaged]) {
+    for d in damaged {
+        say!(
+            "{}:{}: warning: not a result record ({}); skipped",
+            d.file,
+            d.line,
+            d.why
+        );
+    }
 }
 
 /// The configuration a report compares with unless told otherwise.
@@ -430,13 +423,8 @@ fn resume(out: &std::path::Path) -> Result<Vec<itags::experiment::Record>, Strin
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Vec::new()),
         Err(e) => return Err(format!("cannot read {}: {e}", out.display())),
     };
-    let results = itags::experiment::read_results(&text);
-    for (line, _, why) in &results.damaged {
-        say!(
-            "{}:{line}: warning: not a result record ({why}); skipped",
-            out.display()
-        );
-    }
+    let results = itags::experiment::read_results(&out.display().to_string(), &text);
+    warn_damaged(&results.damaged);
     let mut keep = text[..results.whole].to_string();
     if results.whole < text.len() {
         let mut aside = out.as_os_str().to_owned();

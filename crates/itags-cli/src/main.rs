@@ -368,14 +368,6 @@ pub struct GenerateArgs {
     output: Option<PathBuf>,
 }
 
-/// `path` made absolute (for scripts that run elsewhere), as text.
-fn absolute(path: &std::path::Path) -> String {
-    std::path::absolute(path)
-        .unwrap_or_else(|_| path.to_path_buf())
-        .display()
-        .to_string()
-}
-
 /// A whole number, at least 1 (a clap value parser).
 fn at_least_one<T: std::str::FromStr + From<u8> + PartialOrd>(text: &str) -> Result<T, String> {
     match text.parse::<T>() {
@@ -450,7 +442,7 @@ fn main() -> ExitCode {
             let mut arguments = vec![
                 suite.to_string(),
                 "--problems".to_string(),
-                absolute(&problems),
+                common::absolute(&problems),
             ];
             for c in &config {
                 arguments.extend(["--config".to_string(), c.clone()]);

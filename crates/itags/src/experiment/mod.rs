@@ -22,7 +22,7 @@ mod report;
 mod shard;
 mod slurm;
 
-pub use record::{merge, prior, read_results, Prior, Record, Results, RunOptions};
+pub use record::{merge, prior, read_results, Damaged, Prior, Record, Results, RunOptions};
 pub use report::{figures, report, Figure};
 pub use shard::{parse_shard, shards};
 pub use slurm::SlurmPlan;

@@ -172,44 +172,68 @@ impl Record {
     }
 }
 
+/// A line of a results file that is not a record.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Damaged {
+    /// The file's name, as given to [`read_results`].
+    pub file: String,
+    /// Its line number, from 1.
+    pub line: usize,
+    /// The line.
+    pub text: String,
+    /// Why it is not a record.
+    pub why: String,
+}
+
 /// A results file read: its records, the lines that are not records, and
 /// where a damaged last line begins.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Results {
     /// The records, in file order.
     pub records: Vec<Record>,
-    /// The lines that are not records: line number (from 1), text, why.
-    pub damaged: Vec<(usize, String, String)>,
+    /// Where each record is: the file's name and the line number (from 1).
+    pub lines: Vec<(String, usize)>,
+    /// The lines that are not records.
+    pub damaged: Vec<Damaged>,
     /// The length of the text without a damaged last line (a run cut short
     /// as it wrote): what to keep when resuming.
     pub whole: usize,
 }
 
-/// Reads a results file's text (JSON lines); blank lines are skipped.
+/// Reads the text of the results file `name` (JSON lines); blank lines are
+/// skipped.
 ///
 /// ```
-/// let r = itags::experiment::read_results("{\"problem\": \"torn");
+/// let r = itags::experiment::read_results("r.jsonl", "{\"problem\": \"torn");
 /// assert!(r.records.is_empty());
 /// assert_eq!((r.damaged.len(), r.whole), (1, 0));
 /// ```
-pub fn read_results(text: &str) -> Results {
+pub fn read_results(name: &str, text: &str) -> Results {
     let mut out = Results {
         records: Vec::new(),
+        lines: Vec::new(),
         damaged: Vec::new(),
         whole: text.len(),
     };
     let mut start = 0;
     let lines: Vec<&str> = text.split_inclusive('\n').collect();
     for (i, line) in lines.iter().enumerate() {
-        let last = i + 1 == lines.len();
         let body = line.trim_end();
         if !body.is_empty() {
             match serde_json::from_str::<Record>(body) {
                 // A whole record whose end of line is missing is kept.
-                Ok(r) => out.records.push(r),
+                Ok(r) => {
+                    out.records.push(r);
+                    out.lines.push((name.to_string(), i + 1));
+                }
                 Err(e) => {
-                    out.damaged.push((i + 1, body.to_string(), e.to_string()));
-                    if last {
+                    out.damaged.push(Damaged {
+                        file: name.to_string(),
+                        line: i + 1,
+                        text: body.to_string(),
+                        why: e.to_string(),
+                    });
+                    if i + 1 == lines.len() {
                         out.whole = start;
                     }
                 }
@@ -237,35 +261,32 @@ pub fn read_results(text: &str) -> Results {
 pub fn merge(files: &[(&str, &str)]) -> Result<Results, String> {
     let mut out = Results {
         records: Vec::new(),
+        lines: Vec::new(),
         damaged: Vec::new(),
         whole: 0,
     };
-    // Where each (problem, configuration) was first seen.
-    let mut seen: std::collections::HashMap<(String, String), (usize, String)> =
+    // Where each (problem, configuration) was first kept.
+    let mut seen: std::collections::HashMap<(String, String), usize> =
         std::collections::HashMap::new();
     let mut conflicts = Vec::new();
     for (name, text) in files {
-        let read = read_results(text);
-        let lines = record_lines(text);
-        for (r, line) in read.records.into_iter().zip(lines) {
+        let read = read_results(name, text);
+        for (r, (file, line)) in read.records.into_iter().zip(read.lines) {
             let key = (r.problem.clone(), r.config.clone());
             match seen.get(&key) {
                 None => {
-                    seen.insert(key, (out.records.len(), format!("{name}:{line}")));
+                    seen.insert(key, out.records.len());
                     out.records.push(r);
+                    out.lines.push((file, line));
                 }
-                Some((at, _)) if out.records[*at] == r => {}
-                Some((_, first)) => conflicts.push(format!(
-                    "{} {}: {first} and {name}:{line} differ",
-                    key.0, key.1
+                Some(&at) if out.records[at] == r => {}
+                Some(&at) => conflicts.push(format!(
+                    "{} {}: {}:{} and {file}:{line} differ",
+                    key.0, key.1, out.lines[at].0, out.lines[at].1
                 )),
             }
         }
-        out.damaged.extend(
-            read.damaged
-                .into_iter()
-                .map(|(l, t, why)| (l, t, format!("{name}: {why}"))),
-        );
+        out.damaged.extend(read.damaged);
     }
     match conflicts.first() {
         None => Ok(out),
@@ -275,16 +296,6 @@ pub fn merge(files: &[(&str, &str)]) -> Result<Results, String> {
             if conflicts.len() > 1 { ", ..." } else { "" }
         )),
     }
-}
-
-/// The line numbers (from 1) of the lines of `text` that are records, in
-/// order, as [`read_results`] finds them.
-fn record_lines(text: &str) -> Vec<usize> {
-    text.lines()
-        .enumerate()
-        .filter(|(_, l)| serde_json::from_str::<Record>(l.trim_end()).is_ok())
-        .map(|(i, _)| i + 1)
-        .collect()
 }
 
 #[cfg(test)]
@@ -348,12 +359,12 @@ pub(crate) mod tests {
             record("y", "p-1", "solved", 3, 3),
         );
         let text = format!("{}\n\n{{oops\n{}\n{}", line(&a), line(&b), &line(&a)[..20]);
-        let r = read_results(&text);
+        let r = read_results("r", &text);
         assert_eq!(r.records, [a.clone(), b.clone()]);
-        assert_eq!(r.damaged.iter().map(|d| d.0).collect::<Vec<_>>(), [3, 5]);
+        assert_eq!(r.damaged.iter().map(|d| d.line).collect::<Vec<_>>(), [3, 5]);
         assert_eq!(&text[r.whole..], &line(&a)[..20]);
         // A whole record without its end of line is kept.
-        let r = read_results(&format!("{}\n{}", line(&a), line(&b)));
+        let r = read_results("r", &format!("{}\n{}", line(&a), line(&b)));
         assert_eq!((r.records.len(), r.damaged.len()), (2, 0));
         assert_eq!(r.whole, line(&a).len() + 1 + line(&b).len());
     }
