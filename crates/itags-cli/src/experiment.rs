@@ -99,6 +99,12 @@ pub fn experiment(
     let mut runs: Vec<(usize, &Config)> = Vec::new();
     let mut differ: Vec<String> = Vec::new();
     let mut done = 0;
+    // The record of each run, the first where there are several.
+    let recorded: std::collections::HashMap<(&str, &str), &itags::experiment::Record> = records
+        .iter()
+        .rev()
+        .map(|r| ((r.problem.as_str(), r.config.as_str()), r))
+        .collect();
     // This shard's share of the runs.
     let mine: Vec<bool> = match shard {
         None => vec![true; all.len()],
@@ -110,7 +116,8 @@ pub fn experiment(
     for (&(i, c), _) in all.iter().zip(&mine).filter(|(_, &m)| m) {
         let (name, problem) = &problems[i];
         let options = itags::experiment::solve_options(problem, c, limits, seed);
-        match itags::experiment::prior(&records, name, c, &options) {
+        let recorded = recorded.get(&(name.as_str(), c.name.as_str())).copied();
+        match itags::experiment::prior(recorded, &options) {
             Prior::New => runs.push((i, c)),
             Prior::Done => done += 1,
             Prior::Differs(what) => differ.push(format!("{name} {}: {}", c.name, what.join(", "))),

@@ -3,7 +3,6 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::Config;
 use crate::solve::{Algorithm, PlannerKind, SolveOptions, Status};
 
 /// One run's result: a line of the results file.
@@ -139,14 +138,11 @@ pub enum Prior {
     Differs(Vec<String>),
 }
 
-/// What `records` say of running `config` on problem `name` with `options`
-/// (see [`solve_options`]).
-pub fn prior(records: &[Record], name: &str, config: &Config, options: &SolveOptions) -> Prior {
+/// What `recorded`, the results file's record of a run (if any), says of
+/// running it with `options` (see [`solve_options`]).
+pub fn prior(recorded: Option<&Record>, options: &SolveOptions) -> Prior {
     let now = RunOptions::of(options);
-    let Some(r) = records
-        .iter()
-        .find(|r| r.problem == name && r.config == config.name)
-    else {
+    let Some(r) = recorded else {
         return Prior::New;
     };
     match &r.options {
@@ -301,7 +297,7 @@ pub fn merge(files: &[(&str, &str)]) -> Result<Results, String> {
 #[cfg(test)]
 pub(crate) mod tests {
     use super::*;
-    use crate::experiment::{solve_options, RunLimits};
+    use crate::experiment::{solve_options, Config, RunLimits};
     use crate::problem::Problem;
     use std::time::Duration;
 
@@ -382,13 +378,10 @@ pub(crate) mod tests {
         };
         let options = solve_options(&p, &config, limits, 0);
         let mut r = record("itags-a0.5", "p-1", "solved", 3, 3);
-        assert_eq!(prior(&[r.clone()], "p-2", &config, &options), Prior::New);
-        assert!(matches!(
-            prior(&[r.clone()], "p-1", &config, &options),
-            Prior::Differs(_)
-        ));
+        assert_eq!(prior(None, &options), Prior::New);
+        assert!(matches!(prior(Some(&r), &options), Prior::Differs(_)));
         r.options = Some(RunOptions::of(&options));
-        assert_eq!(prior(&[r.clone()], "p-1", &config, &options), Prior::Done);
+        assert_eq!(prior(Some(&r), &options), Prior::Done);
         let later = solve_options(
             &p,
             &config,
@@ -399,7 +392,7 @@ pub(crate) mod tests {
             7,
         );
         assert_eq!(
-            prior(&[r], "p-1", &config, &later),
+            prior(Some(&r), &later),
             Prior::Differs(vec![
                 "seed 0 (now 7)".into(),
                 "time_limit 30.0 (now 5.0)".into()
