@@ -162,11 +162,14 @@ impl Corner {
         self.tangent_within(theta, ANGLE_TOLERANCE)
     }
 
-    /// Whether the line through the corner and `q` is tangent at the
-    /// corner, allowing for the node's own slack ([`NODE_SLACK`]).
-    pub fn tangent_to(&self, q: Point) -> bool {
+    /// The distance to `q` when the line through the corner and `q` is
+    /// tangent at the corner, allowing for the node's own slack
+    /// ([`NODE_SLACK`]); None when it cuts into the blocked space.
+    pub fn tangent_to(&self, q: Point) -> Option<f64> {
         let theta = (q.y - self.at.y).atan2(q.x - self.at.x);
-        self.tangent_within(theta, Corner::tolerance(self.at.distance(q)))
+        let d = self.at.distance(q);
+        self.tangent_within(theta, Corner::tolerance(d))
+            .then_some(d)
     }
 
     /// The angle (radians) by which a line through a node toward a point

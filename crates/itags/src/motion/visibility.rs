@@ -93,15 +93,15 @@ impl SpacePlanner for Visibility {
             |u, parent, out| {
                 if u == start {
                     for (j, c) in corners.iter().enumerate() {
-                        if c.tangent_to(from) {
-                            out.push((j, from.distance(c.at), false));
+                        if let Some(d) = c.tangent_to(from) {
+                            out.push((j, d, false));
                         }
                     }
                 } else if u < n {
                     let first = out.len();
                     g.neighbours(u, out);
-                    if corners[u].tangent_to(to) {
-                        out.push((goal, corners[u].at.distance(to), false));
+                    if let Some(d) = corners[u].tangent_to(to) {
+                        out.push((goal, d, false));
                     }
                     // A shortest path bends at a corner only around it: keep
                     // the edges that turn towards the blocked side.
