@@ -23,18 +23,7 @@ fn read_records(path: &std::path::Path) -> Vec<serde_json::Value> {
 /// `itags verify` accepts it for `problem`.
 fn assert_verifies(problem: &std::path::Path, solution: &[u8], file: &std::path::Path) {
     std::fs::write(file, solution).unwrap();
-    let out = itags()
-        .arg("verify")
-        .arg(problem)
-        .arg(file)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}: {}",
-        file.display(),
-        String::from_utf8_lossy(&out.stdout)
-    );
+    common::assert_verified(problem, file);
 }
 
 #[test]

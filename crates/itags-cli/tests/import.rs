@@ -46,13 +46,7 @@ fn import_mrta_writes_a_problem_that_solves_to_the_published_optimum() {
         serde_json::from_str(&std::fs::read_to_string(&solution).unwrap()).unwrap();
     // The dataset's MILP optimum, 541.91373 s.
     assert!((s["makespan"].as_f64().unwrap() - 541.91373).abs() < 2e-5);
-    let verify = itags()
-        .arg("verify")
-        .arg(&problem)
-        .arg(&solution)
-        .output()
-        .unwrap();
-    assert!(verify.status.success());
+    common::assert_verified(&problem, &solution);
 
     // A broken source: the entry at fault, exit status 1.
     let broken = dir.join("broken.json");

@@ -31,17 +31,7 @@ fn the_depot_solves_and_verifies() {
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success(), "{stderr}");
     assert!(stderr.starts_with("solved: makespan"), "{stderr}");
-    let out = itags()
-        .arg("verify")
-        .arg(depot())
-        .arg(&solution)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stdout)
-    );
+    common::assert_verified(&depot(), &solution);
 
     // The same bytes again: deterministic.
     let again = dir.join("again.json");

@@ -25,3 +25,21 @@ pub fn generated(dir: &Path, args: &[&str]) -> PathBuf {
     );
     dir.to_path_buf()
 }
+
+/// Asserts that `itags verify` accepts the solution file `solution` for
+/// `problem`.
+#[allow(dead_code)] // each test file uses what it needs
+pub fn assert_verified(problem: &Path, solution: &Path) {
+    let out = itags()
+        .arg("verify")
+        .arg(problem)
+        .arg(solution)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}: {}",
+        solution.display(),
+        String::from_utf8_lossy(&out.stdout)
+    );
+}
