@@ -17,7 +17,7 @@ use super::maps::{
 use crate::geometry::{ring_boundary_distance, ring_contains, Point, Rect};
 use crate::problem::file::{MapObject, MapSpec};
 use crate::problem::robocup::RobocupMap;
-use crate::problem::MapFileFormat;
+use crate::problem::{MapFileFormat, SpaceId};
 
 /// What a scenario unit's site is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -304,16 +304,14 @@ struct Scenario {
 
 impl Scenario {
     /// The scenario's places where a ground robot of `radius` can stand
-    /// (its disc clear of every building); the others are left out, so
-    /// that sites are sampled in their stead.
+    /// (as validation judges it); the others are left out, so that sites
+    /// are sampled in their stead.
     fn of(map: &RobocupMap, radius: f64) -> Scenario {
         let mut s = Scenario::default();
-        let clear = |p: Point| {
-            map.buildings.iter().all(|b| {
-                !ring_contains(&b.polygon, p) && ring_boundary_distance(&b.polygon, p) >= radius
-            })
-        };
-        for (name, _) in map.places.iter().filter(|(_, p)| clear(*p)) {
+        let ground = SpaceId::from(0);
+        let geometry = map.geometry(ground);
+        let stands = |p: Point| geometry.stand(ground, p, radius).is_ok();
+        for (name, _) in map.places.iter().filter(|(_, p)| stands(*p)) {
             let kind = name.rsplit_once('-').map_or(name.as_str(), |(k, _)| k);
             let list = match kind {
                 "refuge" => &mut s.refuges,

@@ -59,6 +59,34 @@ pub struct RobocupMap {
     pub places: Vec<(String, Point)>,
 }
 
+impl RobocupMap {
+    /// The map as bounds, obstacles and regions: buildings block `ground`,
+    /// roads confine it (the air is free inside the bounds).
+    pub fn geometry(&self, ground: super::SpaceId) -> super::PolygonMap {
+        super::PolygonMap {
+            bounds: self.bounds,
+            obstacles: self
+                .buildings
+                .iter()
+                .map(|b| super::Obstacle {
+                    name: Some(format!("building-{}", b.id)),
+                    polygon: b.polygon.clone(),
+                    blocks: vec![ground],
+                })
+                .collect(),
+            regions: self
+                .roads
+                .iter()
+                .map(|r| super::Region {
+                    name: Some(format!("road-{}", r.id)),
+                    polygon: r.polygon.clone(),
+                    spaces: vec![ground],
+                })
+                .collect(),
+        }
+    }
+}
+
 /// Why a map or scenario could not be read.
 #[derive(Debug, thiserror::Error)]
 pub enum RobocupError {

@@ -159,28 +159,7 @@ fn map_file(c: &mut Checker, o: &MapObject, file: &str, base: Option<&Path>) -> 
         );
         return MapOutcome::default();
     }
-    let ground = c.space("ground");
-    let geometry = PolygonMap {
-        bounds: m.bounds,
-        obstacles: m
-            .buildings
-            .into_iter()
-            .map(|b| Obstacle {
-                name: Some(format!("building-{}", b.id)),
-                polygon: b.polygon,
-                blocks: vec![ground],
-            })
-            .collect(),
-        regions: m
-            .roads
-            .into_iter()
-            .map(|r| Region {
-                name: Some(format!("road-{}", r.id)),
-                polygon: r.polygon,
-                spaces: vec![ground],
-            })
-            .collect(),
-    };
+    let geometry = m.geometry(c.space("ground"));
     let map = Map::File {
         file: file.to_string(),
         path: resolved,
