@@ -91,14 +91,13 @@ pub fn motion_choice(
 /// A positive number of seconds, at most `ranges::SECONDS` (a clap value
 /// parser).
 pub fn positive_seconds(text: &str) -> Result<f64, String> {
-    let max = itags::problem::ranges::SECONDS;
-    match text.parse::<f64>() {
-        Ok(t) if t.is_finite() && t > 0.0 && t <= max => Ok(t),
-        _ => Err(format!(
+    let parsed = text.parse::<f64>().map_err(|_| {
+        format!(
             "{text:?} is not a number of seconds above 0 and at most {}",
-            itags::problem::ranges::num(max)
-        )),
-    }
+            itags::problem::ranges::num(itags::problem::ranges::SECONDS)
+        )
+    })?;
+    itags::problem::ranges::positive_seconds(parsed).map(|_| parsed)
 }
 
 /// `N` or `LO..HI` (inclusive).

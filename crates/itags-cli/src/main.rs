@@ -295,9 +295,9 @@ pub struct SolveArgs {
     #[arg(long, allow_negative_numbers = true, default_value = "1", value_parser = common::positive_seconds)]
     step: f64,
     /// Limit on memory, e.g. 4GiB or 500MB: on what the search holds, and
-    /// on the whole process's resident memory.
-    #[arg(long, allow_negative_numbers = true, default_value = "2GiB", value_parser = itags::solve::parse_bytes)]
-    memory_limit: u64,
+    /// on the whole process's resident memory [default: 2GiB].
+    #[arg(long, allow_negative_numbers = true, value_parser = itags::solve::parse_bytes)]
+    memory_limit: Option<u64>,
     /// Which children ITAGS schedules as it generates them: all (the
     /// paper's algorithm), or the best N by an estimate from their
     /// parent's schedule, the others when they are popped.

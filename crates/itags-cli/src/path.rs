@@ -2,8 +2,8 @@
 
 use std::process::ExitCode;
 
-use itags::geometry::{polyline_length, Point};
-use itags::motion::Motion;
+use itags::geometry::Point;
+use itags::motion::path_document;
 use itags::problem::PlannerKind;
 use itags::problem::{to_pretty_json, SpeciesId};
 
@@ -43,25 +43,9 @@ pub fn path(
         (Ok(a), Ok(b)) => (a, b),
         (Err(e), _) | (_, Err(e)) => return usage(&e),
     };
-    let (kind, seed) = motion_choice(&problem, planner, seed);
-    let motion = Motion::new(&problem, kind, seed);
-    let result = motion.plan(SpeciesId::from(sid), a, b);
-    let mut out = serde_json::json!({
-        "species": species, "planner": kind.name(), "from": a, "to": b,
-    });
-    let code = match &result {
-        Ok(path) => {
-            out["status"] = "ok".into();
-            out["length"] = polyline_length(path).into();
-            out["path"] = serde_json::to_value(path).expect("points serialise");
-            EXIT_OK
-        }
-        Err(e) => {
-            out["status"] = e.kind().into();
-            out["message"] = motion.explain(SpeciesId::from(sid), e).into();
-            EXIT_INVALID
-        }
-    };
+    let choice = motion_choice(&problem, planner, seed);
+    let (found, out) = path_document(&problem, SpeciesId::from(sid), (a, b), choice);
+    let code = if found { EXIT_OK } else { EXIT_INVALID };
     out_raw!("{}", to_pretty_json(&out));
     ExitCode::from(code)
 }

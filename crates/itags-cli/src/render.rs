@@ -35,19 +35,17 @@ pub fn render_picture(
     // A picture of a wrong solution (another problem's, paths through
     // buildings) would look like an answer: refuse it unless asked.
     if let (Some(s), Some(path)) = (&solution, solution_path) {
-        let violations = itags::verify(&p, s);
-        if !violations.is_empty() && s.status == itags::Status::Solved {
-            let first = &violations[0];
+        if let Some(why) = itags::render::misleading(&p, s) {
             if !force {
                 return fail(format!(
-                    "{}: the solution fails verification ({} violations; the first: {first}); run itags verify to see them, or add --force to draw it anyway",
-                    path.display(),
-                    violations.len()
+                    "{}: {why}; run itags verify to see them, or add --force to draw it anyway",
+                    path.display()
                 ));
             }
             say!(
-                "warning: {}: drawing a solution that fails verification ({first})",
-                path.display()
+                "warning: {}: drawing a solution that {}",
+                path.display(),
+                why.trim_start_matches("the solution ")
             );
         }
     }

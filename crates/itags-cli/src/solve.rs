@@ -9,28 +9,26 @@ use crate::SolveArgs;
 use crate::common::*;
 
 pub fn solve(args: &SolveArgs) -> ExitCode {
-    use itags::solve::{SolveOptions, Solver, Status};
+    use itags::solve::{Choices, Solver, Status};
     let Some(problem) = load(&args.problem) else {
         return ExitCode::from(EXIT_INVALID);
     };
-    let mut options = SolveOptions::from_problem(&problem);
-    if let Some(a) = args.alpha {
-        options.alpha = a;
-    }
-    options.algorithm = args.algorithm.unwrap_or(options.algorithm);
-    options.planner = args.planner.unwrap_or(options.planner);
-    if let Some(t) = args.time_limit {
-        options.time_limit = Some(std::time::Duration::from_secs_f64(t));
-    }
-    options.node_limit = args.node_limit.or(options.node_limit);
-    options.memory_limit = Some(args.memory_limit);
-    options.resident_limit = Some(args.memory_limit);
-    options.evaluate = args.evaluate;
-    if let Some(t) = args.improve {
-        options.improve = Some(std::time::Duration::from_secs_f64(t));
-    }
-    options.baseline_step = args.step;
-    options.seed = args.seed.unwrap_or(options.seed);
+    let choices = Choices {
+        algorithm: args.algorithm,
+        alpha: args.alpha,
+        planner: args.planner,
+        time_limit: args.time_limit,
+        node_limit: args.node_limit,
+        memory_limit: args.memory_limit,
+        evaluate: Some(args.evaluate),
+        improve: args.improve,
+        step: Some(args.step),
+        seed: args.seed,
+    };
+    let options = match choices.options(&problem, |c| format!("--{}", c.replace('_', "-"))) {
+        Ok(o) => o,
+        Err(e) => return usage(&e),
+    };
     let algorithm = options.algorithm;
     // Drawn only when stderr is a terminal.
     let spinner = indicatif::ProgressBar::new_spinner();

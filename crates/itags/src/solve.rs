@@ -246,3 +246,82 @@ impl<'p> Solver<'p> {
 pub fn solve(problem: &Problem, options: SolveOptions) -> Outcome {
     Solver::new(problem, options).solve()
 }
+
+/// The memory limit of a run whose caller names none: on what the search
+/// holds, and on the process's resident memory (`itags solve
+/// --memory-limit`, `itags.solve(memory_limit=...)`).
+pub const DEFAULT_MEMORY_LIMIT: u64 = 2 << 30;
+
+/// What a caller chooses over a problem's own `solver` options: the flags
+/// of `itags solve`, the keywords of the Python `itags.solve`. `None` keeps
+/// the problem's choice, else the default. One place, so that the same
+/// words run the same search whichever way they are given.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Choices {
+    /// The algorithm.
+    pub algorithm: Option<Algorithm>,
+    /// The weight of NSQ in TETAQ, in [0, 1].
+    pub alpha: Option<f64>,
+    /// The motion planner.
+    pub planner: Option<PlannerKind>,
+    /// Wall-time limit, seconds.
+    pub time_limit: Option<f64>,
+    /// Limit on expanded nodes, at least 1.
+    pub node_limit: Option<u64>,
+    /// Limit on memory, bytes (default [`DEFAULT_MEMORY_LIMIT`]).
+    pub memory_limit: Option<u64>,
+    /// Which children ITAGS schedules as it generates them.
+    pub evaluate: Option<Evaluate>,
+    /// Seconds to keep improving the first solution.
+    pub improve: Option<f64>,
+    /// Seconds per time step of the baselines (default 1).
+    pub step: Option<f64>,
+    /// Seed of every random choice.
+    pub seed: Option<u64>,
+}
+
+impl Choices {
+    /// The options of a run of `problem`. A value out of range is an error
+    /// that names the choice in `name`'s words (`name("time_limit")`, say
+    /// `"--time-limit"` for the command line), e.g. `time_limit: -5 is not a
+    /// number of seconds above 0 and at most 1000000000`.
+    pub fn options(
+        &self,
+        problem: &Problem,
+        name: impl Fn(&str) -> String,
+    ) -> Result<SolveOptions, String> {
+        let bad = |choice: &str, why: String| format!("{}: {why}", name(choice));
+        let seconds = |choice: &str, value: Option<f64>| {
+            value
+                .map(|v| crate::problem::ranges::positive_seconds(v).map_err(|e| bad(choice, e)))
+                .transpose()
+        };
+        let mut options = SolveOptions::from_problem(problem);
+        if let Some(a) = self.alpha {
+            if !(0.0..=1.0).contains(&a) {
+                return Err(bad("alpha", format!("{a} is not a share between 0 and 1")));
+            }
+            options.alpha = a;
+        }
+        if self.node_limit == Some(0) {
+            return Err(bad(
+                "node_limit",
+                "0 is not a whole number of at least 1".into(),
+            ));
+        }
+        options.algorithm = self.algorithm.unwrap_or(options.algorithm);
+        options.planner = self.planner.unwrap_or(options.planner);
+        options.time_limit = seconds("time_limit", self.time_limit)?.or(options.time_limit);
+        options.improve = seconds("improve", self.improve)?.or(options.improve);
+        if let Some(step) = seconds("step", self.step)? {
+            options.baseline_step = step.as_secs_f64();
+        }
+        options.node_limit = self.node_limit.or(options.node_limit);
+        let memory = self.memory_limit.unwrap_or(DEFAULT_MEMORY_LIMIT);
+        options.memory_limit = Some(memory);
+        options.resident_limit = Some(memory);
+        options.evaluate = self.evaluate.unwrap_or(options.evaluate);
+        options.seed = self.seed.unwrap_or(options.seed);
+        Ok(options)
+    }
+}

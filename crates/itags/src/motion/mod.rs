@@ -414,3 +414,33 @@ impl Motion {
         }
     }
 }
+
+/// One path query answered as a document, as `itags path` prints it and
+/// `itags.path` returns it: the species, planner and end points, then
+/// `"status": "ok"` with the `length` and the `path`, or the kind of failure
+/// and a `message` that explains it. The flag says whether there is a path.
+pub fn path_document(
+    problem: &Problem,
+    species: SpeciesId,
+    (from, to): (Point, Point),
+    (planner, seed): (PlannerKind, u64),
+) -> (bool, serde_json::Value) {
+    let motion = Motion::new(problem, planner, seed);
+    let mut out = serde_json::json!({
+        "species": problem.species()[species.index()].name,
+        "planner": planner.name(), "from": from, "to": to,
+    });
+    match motion.plan(species, from, to) {
+        Ok(path) => {
+            out["status"] = "ok".into();
+            out["length"] = polyline_length(&path).into();
+            out["path"] = serde_json::to_value(&path).unwrap_or_default();
+            (true, out)
+        }
+        Err(e) => {
+            out["status"] = e.kind().into();
+            out["message"] = motion.explain(species, &e).into();
+            (false, out)
+        }
+    }
+}

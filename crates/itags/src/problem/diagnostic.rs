@@ -25,6 +25,11 @@ impl JsonPath {
         JsonPath(Vec::new())
     }
 
+    /// Whether this is the whole document.
+    pub fn is_root(&self) -> bool {
+        self.0.is_empty()
+    }
+
     /// This path extended into the object member `key`, e.g. `.tasks`.
     pub fn key(&self, key: &str) -> JsonPath {
         self.with(Segment::Key(key.to_string()))

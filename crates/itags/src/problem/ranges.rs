@@ -20,6 +20,20 @@ pub const SECONDS: f64 = 1e9;
 
 pub use crate::geometry::num;
 
+/// `v` seconds as a solver time (a time limit, an improvement budget, a
+/// baseline step): above 0 and at most [`SECONDS`].
+pub fn positive_seconds(v: f64) -> Result<std::time::Duration, String> {
+    if v.is_finite() && v > 0.0 && v <= SECONDS {
+        Ok(std::time::Duration::from_secs_f64(v))
+    } else {
+        Err(format!(
+            "{} is not a number of seconds above 0 and at most {}",
+            num(v),
+            num(SECONDS)
+        ))
+    }
+}
+
 /// Why `v` is outside `[min, max]`, in words (`what` names it), or None.
 /// With `positive`, 0 is outside even when `min` is 0, and with
 /// `zero_ok`, 0 is inside even when `min` is above it.

@@ -44,6 +44,22 @@ const SPACING: f64 = 10.0;
 /// on any background.
 const STYLE: &str = "<style>.label, .outside { stroke: #ffffff; stroke-width: 3px; stroke-linejoin: round; stroke-opacity: 0.85; paint-order: stroke; }</style>";
 
+/// Why a picture of `solution` would mislead, if it would: it claims to be
+/// solved but fails verification (another problem's solution, paths
+/// through buildings), and would look like an answer. Says how many
+/// violations there are and the first.
+pub fn misleading(problem: &Problem, solution: &SolutionFile) -> Option<String> {
+    if solution.status != crate::solution::Status::Solved {
+        return None;
+    }
+    let violations = crate::solution::verify(problem, solution);
+    let first = violations.first()?;
+    Some(format!(
+        "the solution fails verification ({} violations; the first: {first})",
+        violations.len()
+    ))
+}
+
 /// The picture of `problem`, with `solution`'s paths and Gantt chart when
 /// given.
 pub fn svg(problem: &Problem, solution: Option<&SolutionFile>) -> String {
