@@ -1,0 +1,77 @@
+"""Type stubs of the extension module behind ``itags``."""
+
+import os
+from typing import Any, Dict, List, Literal, Optional, Sequence, Tuple, Union
+
+Document = Dict[str, Any]
+"""A JSON document as Python data (what ``json.load`` gives)."""
+
+Source = Union[Document, str, "os.PathLike[str]"]
+"""A document, its JSON text, or the path of its file."""
+
+Point = Union[Tuple[float, float], Sequence[float], str]
+"""``(x, y)`` in metres, or the name of one of the problem's places."""
+
+Algorithm = Literal["itags", "sequential", "exact", "cfla", "cfla2", "ccf"]
+Planner = Literal["visibility", "lazy-prm", "straight"]
+
+__version__: str
+
+class ValidationError(ValueError):
+    """A problem that validation rejects."""
+
+    diagnostics: List[Document]
+    """The findings, as ``validate`` returns them."""
+
+def solve(
+    problem: Source,
+    *,
+    algorithm: Optional[Algorithm] = None,
+    alpha: Optional[float] = None,
+    planner: Optional[Planner] = None,
+    time_limit: Optional[float] = None,
+    node_limit: Optional[int] = None,
+    memory_limit: Optional[Union[int, str]] = None,
+    evaluate: Optional[Union[Literal["all"], int]] = None,
+    improve: Optional[float] = None,
+    step: Optional[float] = None,
+    seed: Optional[int] = None,
+) -> Document: ...
+def validate(problem: Source) -> List[Document]: ...
+def verify(problem: Source, solution: Source) -> List[Document]: ...
+def schedule(
+    problem: Source,
+    allocation: Union[Dict[str, List[str]], str, "os.PathLike[str]"],
+    *,
+    planner: Optional[Planner] = None,
+    seed: Optional[int] = None,
+) -> Document: ...
+def path(
+    problem: Source,
+    species: str,
+    start: Point,
+    goal: Point,
+    *,
+    planner: Optional[Planner] = None,
+    seed: Optional[int] = None,
+) -> Document: ...
+def generate(
+    domain: Literal["icra2021", "emergency", "mrta"],
+    count: int = 1,
+    seed: int = 0,
+    *,
+    robots: Optional[Union[int, Tuple[int, int]]] = None,
+    tasks: Optional[Union[int, Tuple[int, int]]] = None,
+    map: Optional[Union[str, "os.PathLike[str]"]] = None,
+    scale: Optional[float] = None,
+) -> List[Document]: ...
+def render(
+    problem: Source,
+    solution: Optional[Source] = None,
+    *,
+    path: Optional[Union[str, "os.PathLike[str]"]] = None,
+    scale: float = 1.0,
+    force: bool = False,
+) -> Optional[str]: ...
+def read_results(path: Union[str, "os.PathLike[str]"]) -> List[Document]: ...
+def to_json(document: Any) -> str: ...
