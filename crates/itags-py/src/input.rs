@@ -9,7 +9,7 @@ use pyo3::types::{PyDict, PyList, PyString};
 
 use itags::problem::{Diagnostic, Problem, Severity};
 
-use crate::ValidationError;
+use crate::{ProblemWarning, ValidationError};
 
 /// A document as the caller gave it.
 pub enum Source {
@@ -148,7 +148,8 @@ pub fn problem_warned(py: Python<'_>, source: &Source) -> PyResult<Problem> {
     let warn = py.import("warnings")?.getattr("warn")?;
     for w in &warnings {
         let text = itags::problem::render(std::slice::from_ref(w), source.name().as_deref());
-        warn.call1((text.trim_end(),))?;
+        let category = py.get_type::<ProblemWarning>();
+        warn.call1((text.trim_end(), category))?;
     }
     Ok(problem)
 }

@@ -29,6 +29,13 @@ pyo3::create_exception!(
     "A problem that validation rejects. `str(e)` is what `itags validate` prints; `e.diagnostics` is the list `itags.validate` returns."
 );
 
+pyo3::create_exception!(
+    itags,
+    ProblemWarning,
+    pyo3::exceptions::PyUserWarning,
+    "Something suspicious in a problem that still loads (an unknown key, a trait no task requires), in the words `itags validate` prints. Silence it with `warnings.simplefilter(\"ignore\", itags.ProblemWarning)`."
+);
+
 /// Solves a problem and returns the `itags-solution/1` document, exactly
 /// as `itags solve` writes it (its `status` says solved, infeasible, limit
 /// or incomplete).
@@ -441,6 +448,7 @@ fn to_json(document: &Bound<'_, PyAny>) -> PyResult<String> {
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("ValidationError", m.py().get_type::<ValidationError>())?;
+    m.add("ProblemWarning", m.py().get_type::<ProblemWarning>())?;
     m.add_function(wrap_pyfunction!(solve, m)?)?;
     m.add_function(wrap_pyfunction!(validate, m)?)?;
     m.add_function(wrap_pyfunction!(verify, m)?)?;

@@ -272,5 +272,26 @@ def test_a_problems_warnings_are_python_warnings(tmp_path):
     problem["colour"] = "red"
     path = tmp_path / "warned.json"
     path.write_text(json.dumps(problem, indent=2))
-    with pytest.warns(UserWarning, match=r'warned.json:\d+:\d+: warning: colour: unknown key "colour" is ignored'):
+    with pytest.warns(itags.ProblemWarning, match=r'warned.json:\d+:\d+: warning: colour: unknown key "colour" is ignored'):
         assert itags.solve(path)["status"] == "solved"
+
+
+def test_the_quickstart_example_runs(tmp_path):
+    import subprocess
+    import sys
+
+    script = ROOT / "examples" / "python" / "quickstart.py"
+    done = subprocess.run(
+        [sys.executable, str(script)], cwd=tmp_path, capture_output=True, text=True
+    )
+    assert done.returncode == 0, done.stderr
+    lines = done.stdout.splitlines()
+    assert re.fullmatch(r"icra2021-7: solved, makespan [0-9.]+ s", lines[0])
+    # Twelve tasks, each with its coalition.
+    assert len([line for line in lines if line.startswith("  ") and "s  " not in line]) >= 12
+    try:
+        import matplotlib  # noqa: F401
+    except ImportError:
+        assert "matplotlib is not installed" in done.stdout
+    else:
+        assert (tmp_path / "quickstart-gantt.png").read_bytes()[:4] == b"\x89PNG"

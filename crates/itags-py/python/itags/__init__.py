@@ -21,6 +21,7 @@ other way round.
 """
 
 from ._native import (
+    ProblemWarning,
     ValidationError,
     __version__,
     generate,
@@ -35,6 +36,7 @@ from ._native import (
 )
 
 __all__ = [
+    "ProblemWarning",
     "ValidationError",
     "__version__",
     "generate",

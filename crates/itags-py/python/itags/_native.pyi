@@ -17,6 +17,9 @@ Planner = Literal["visibility", "lazy-prm", "straight"]
 
 __version__: str
 
+class ProblemWarning(UserWarning):
+    """Something suspicious in a problem that still loads."""
+
 class ValidationError(ValueError):
     """A problem that validation rejects."""
 
