@@ -36,6 +36,11 @@ pub fn absolute(path: &std::path::Path) -> String {
         .to_string()
 }
 
+/// The flag of a library choice: `time_limit` is `--time-limit`.
+pub fn flag(choice: &str) -> String {
+    format!("--{}", choice.replace('_', "-"))
+}
+
 /// Prints a usage error and gives its exit status.
 pub fn usage(msg: &str) -> ExitCode {
     say!("error: {msg}");

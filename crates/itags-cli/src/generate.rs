@@ -2,7 +2,7 @@
 
 use std::process::ExitCode;
 
-use itags::domain::{rebase_map_file, Domain, Generator, MapKind};
+use itags::domain::{rebase_map_file, Domain, DomainOptions, Generator, MapKind};
 use itags::problem::{to_pretty_json, Problem};
 
 use crate::common::*;
@@ -88,46 +88,15 @@ fn generator(args: &GenerateArgs) -> Result<(Generator, &'static str), String> {
     } else {
         "is invalid (a bug)"
     };
-    let generator = with_options(Generator::new(args.domain, robots, tasks, map), args)?;
+    let options = DomainOptions {
+        roof_survivors: args.roof_survivors,
+        skills: args.skills.map(count),
+        precedence: args.precedence.map(count),
+        return_depot: args.return_depot,
+    };
+    let generator = Generator::new(args.domain, robots, tasks, map).with_options(&options, flag)?;
     generator.check()?;
     Ok((generator, cause))
-}
-
-/// `generator` with the options of one domain set; such an option given for
-/// another domain is an error.
-fn with_options(generator: Generator, args: &GenerateArgs) -> Result<Generator, String> {
-    let domain = args.domain;
-    let mrta_only = [
-        ("--skills", args.skills.is_some()),
-        ("--precedence", args.precedence.is_some()),
-        ("--return-depot", args.return_depot),
-    ];
-    if domain != Domain::Mrta {
-        if let Some((flag, _)) = mrta_only.iter().find(|(_, given)| *given) {
-            return Err(format!("{flag} is for mrta only, not {domain}"));
-        }
-    }
-    match (generator, args.roof_survivors) {
-        (Generator::Icra2021(g), Some(share)) => {
-            Ok(Generator::Icra2021(itags::domain::icra2021::Icra2021 {
-                roof_survivors: share,
-                ..g
-            }))
-        }
-        (Generator::Emergency(_), Some(_)) => Err(format!(
-            "--roof-survivors is for icra2021 only ({domain} has roof sites of its own)"
-        )),
-        (Generator::Mrta(_), Some(_)) => Err(format!(
-            "--roof-survivors is for icra2021 only ({domain} has no survivors)"
-        )),
-        (Generator::Mrta(g), None) => Ok(Generator::Mrta(itags::domain::mrta::Mrta {
-            skills: args.skills.map_or(g.skills, count),
-            precedence: args.precedence.map_or(g.precedence, count),
-            return_depot: args.return_depot,
-            ..g
-        })),
-        (g, None) => Ok(g),
-    }
 }
 
 /// A count from the command line, as large as fits.

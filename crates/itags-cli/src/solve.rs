@@ -25,7 +25,7 @@ pub fn solve(args: &SolveArgs) -> ExitCode {
         step: Some(args.step),
         seed: args.seed,
     };
-    let options = match choices.options(&problem, |c| format!("--{}", c.replace('_', "-"))) {
+    let options = match choices.options(&problem, flag) {
         Ok(o) => o,
         Err(e) => return usage(&e),
     };

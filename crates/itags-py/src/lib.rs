@@ -10,7 +10,7 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
-use itags::domain::{Domain, Generator, MapKind};
+use itags::domain::{Domain, DomainOptions, Generator, MapKind};
 use itags::geometry::Point;
 use itags::problem::{read_allocation, to_pretty_json, AllocationError, PlannerKind, SpeciesId};
 use itags::solution::SolutionFile;
@@ -282,8 +282,12 @@ fn point(problem: &itags::Problem, value: &Bound<'_, PyAny>) -> PyResult<Point> 
 /// dicts, as `itags generate` writes them. `robots` and `tasks` are a
 /// number or a `(low, high)` range; `map` is "blocks", "city" or the path
 /// of a RoboCup map (`.gml`), `scale` the RoboCup map's metres per unit.
+/// icra2021 takes `roof_survivors` (the share of survivors on roofs, where
+/// only aerial robots reach them); mrta takes `skills`, `precedence` (the
+/// number of random precedence pairs) and `return_depot`.
 #[pyfunction]
-#[pyo3(signature = (domain, count=1, seed=0, *, robots=None, tasks=None, map=None, scale=None))]
+#[pyo3(signature = (domain, count=1, seed=0, *, robots=None, tasks=None, map=None, scale=None,
+    roof_survivors=None, skills=None, precedence=None, return_depot=false))]
 #[allow(clippy::too_many_arguments)]
 fn generate<'py>(
     py: Python<'py>,
@@ -294,6 +298,10 @@ fn generate<'py>(
     tasks: Option<&Bound<'py, PyAny>>,
     map: Option<PathBuf>,
     scale: Option<f64>,
+    roof_survivors: Option<f64>,
+    skills: Option<&Bound<'py, PyAny>>,
+    precedence: Option<&Bound<'py, PyAny>>,
+    return_depot: bool,
 ) -> PyResult<Bound<'py, PyList>> {
     let domain = named::<Domain>(Some(domain), "domain")?.expect("given");
     let robots = range(robots, "robots")?;
@@ -301,7 +309,15 @@ fn generate<'py>(
     let map_name = map.map(|m| m.display().to_string());
     let map = MapKind::named(map_name.as_deref().unwrap_or("blocks"), scale)
         .map_err(|e| PyValueError::new_err(format!("map: {e}")))?;
-    let generator = Generator::new(domain, robots, tasks, map);
+    let options = DomainOptions {
+        roof_survivors,
+        skills: whole(skills, "skills", 1)?.map(size),
+        precedence: whole(precedence, "precedence", 0)?.map(size),
+        return_depot,
+    };
+    let generator = Generator::new(domain, robots, tasks, map)
+        .with_options(&options, str::to_string)
+        .map_err(PyValueError::new_err)?;
     generator.check().map_err(PyValueError::new_err)?;
     let end = seed.checked_add(count).ok_or_else(|| {
         PyValueError::new_err(format!("seed {seed} + count {count} is past the last seed"))
@@ -328,6 +344,11 @@ fn generate<'py>(
         out.append(from_json(py, t)?)?;
     }
     Ok(out)
+}
+
+/// A count as large as fits.
+fn size(n: u64) -> usize {
+    usize::try_from(n).unwrap_or(usize::MAX)
 }
 
 /// `robots` or `tasks`: N or (LO, HI), both at least 1.

@@ -90,6 +90,17 @@ def test_generate_is_byte_identical_to_the_command_line():
     for domain in ["icra2021", "emergency", "mrta"]:
         expected = cli("generate", domain, "--seed", "7").stdout
         assert itags.to_json(itags.generate(domain, seed=7)[0]) == expected
+    expected = cli("generate", "mrta", "--seed", "2", "--skills", "4",
+                   "--precedence", "3", "--return-depot", "--robots", "2..4").stdout
+    got = itags.generate("mrta", seed=2, skills=4, precedence=3, return_depot=True,
+                         robots=(2, 4))[0]
+    assert itags.to_json(got) == expected
+    assert got["tasks"][-1]["name"] == "end-depot"
+    assert [t for t in got["traits"] if t.startswith("skill-")] == [f"skill-{i}" for i in range(1, 5)]
+    expected = cli("generate", "icra2021", "--roof-survivors", "0.5").stdout
+    assert itags.to_json(itags.generate("icra2021", roof_survivors=0.5)[0]) == expected
+    with pytest.raises(ValueError, match="skills is for mrta only, not icra2021"):
+        itags.generate("icra2021", skills=2)
 
 
 def test_validate_gives_what_the_command_line_prints(tmp_path):

@@ -67,6 +67,10 @@ def generate(
     tasks: Optional[Union[int, Tuple[int, int]]] = None,
     map: Optional[Union[str, "os.PathLike[str]"]] = None,
     scale: Optional[float] = None,
+    roof_survivors: Optional[float] = None,
+    skills: Optional[int] = None,
+    precedence: Optional[int] = None,
+    return_depot: bool = False,
 ) -> List[Document]: ...
 def render(
     problem: Source,

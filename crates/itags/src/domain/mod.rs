@@ -71,6 +71,21 @@ pub enum Generator {
     Mrta(mrta::Mrta),
 }
 
+/// The options of one domain, as the flags of `itags generate` and the
+/// keywords of `itags.generate` give them; `None` (and `false`) keep the
+/// domain's default.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct DomainOptions {
+    /// icra2021: the share of survivors put on roofs, in [0, 1].
+    pub roof_survivors: Option<f64>,
+    /// mrta: the number of skills.
+    pub skills: Option<usize>,
+    /// mrta: random precedence pairs between the tasks.
+    pub precedence: Option<usize>,
+    /// mrta: the robots end at a second depot.
+    pub return_depot: bool,
+}
+
 impl Generator {
     /// The generator of `domain` with its default sizes, save those given.
     /// `map` is ignored for [`Domain::Mrta`], whose map is always open.
@@ -125,6 +140,71 @@ impl Generator {
                 g.robots.start()
             )),
             _ => Ok(()),
+        }
+    }
+
+    /// This generator with the options of its domain set. An option given
+    /// for another domain is an error naming it in `name`'s words
+    /// (`name("return_depot")`, say `"--return-depot"` for the command
+    /// line), as is a share of roof survivors outside [0, 1].
+    ///
+    /// ```
+    /// use itags::domain::{Domain, DomainOptions, Generator, MapKind};
+    /// let g = Generator::new(Domain::Mrta, None, None, MapKind::Blocks);
+    /// let o = DomainOptions { skills: Some(5), ..DomainOptions::default() };
+    /// let Generator::Mrta(m) = g.clone().with_options(&o, str::to_string).unwrap() else { panic!() };
+    /// assert_eq!(m.skills, 5);
+    /// let o = DomainOptions { roof_survivors: Some(0.5), ..DomainOptions::default() };
+    /// let e = g.with_options(&o, str::to_string).unwrap_err();
+    /// assert_eq!(e, "roof_survivors is for icra2021 only (mrta has no survivors)");
+    /// ```
+    pub fn with_options(
+        self,
+        options: &DomainOptions,
+        name: impl Fn(&str) -> String,
+    ) -> Result<Generator, String> {
+        let domain = self.domain();
+        let mrta_only = [
+            ("skills", options.skills.is_some()),
+            ("precedence", options.precedence.is_some()),
+            ("return_depot", options.return_depot),
+        ];
+        if domain != Domain::Mrta {
+            if let Some((option, _)) = mrta_only.iter().find(|(_, given)| *given) {
+                return Err(format!("{} is for mrta only, not {domain}", name(option)));
+            }
+        }
+        let roof = name("roof_survivors");
+        match (self, options.roof_survivors) {
+            (_, Some(share)) if !(0.0..=1.0).contains(&share) => {
+                Err(format!("{roof}: {share} is not a share between 0 and 1"))
+            }
+            (Generator::Icra2021(g), Some(share)) => Ok(Generator::Icra2021(icra2021::Icra2021 {
+                roof_survivors: share,
+                ..g
+            })),
+            (Generator::Emergency(_), Some(_)) => Err(format!(
+                "{roof} is for icra2021 only ({domain} has roof sites of its own)"
+            )),
+            (Generator::Mrta(_), Some(_)) => Err(format!(
+                "{roof} is for icra2021 only ({domain} has no survivors)"
+            )),
+            (Generator::Mrta(g), None) => Ok(Generator::Mrta(mrta::Mrta {
+                skills: options.skills.unwrap_or(g.skills),
+                precedence: options.precedence.unwrap_or(g.precedence),
+                return_depot: options.return_depot,
+                ..g
+            })),
+            (g, None) => Ok(g),
+        }
+    }
+
+    /// The domain this generator makes problems of.
+    pub fn domain(&self) -> Domain {
+        match self {
+            Generator::Icra2021(_) => Domain::Icra2021,
+            Generator::Emergency(_) => Domain::Emergency,
+            Generator::Mrta(_) => Domain::Mrta,
         }
     }
 
