@@ -65,6 +65,7 @@ pub mod schedule;
 pub mod solution;
 pub mod solve;
 pub mod stats;
+mod stop;
 
 pub use motion::{MotionError, SpacePlanner};
 pub use names::UnknownName;
@@ -72,6 +73,7 @@ pub use problem::{Algorithm, Allocation, Diagnostic, PlannerKind, Problem, Repor
 pub use schedule::ScheduleError;
 pub use solution::{verify, SolutionFile, Status, Violation};
 pub use solve::{solve, ByteSizeError, Outcome, SolveOptions, Solver};
+pub use stop::Cancel;
 
 /// The examples of docs/library.md, run as doctests so the guide stays true.
 #[cfg(doctest)]

@@ -25,6 +25,7 @@ use crate::problem::{Allocation, Problem};
 use crate::schedule::{lower_bound, Schedule, TabuParams};
 use crate::solution::SolutionFile;
 pub use crate::solution::Status;
+use crate::stop::Cancel;
 
 /// Everything a run depends on. Same options and problem: same result.
 #[derive(Clone, Debug, PartialEq)]
@@ -64,6 +65,11 @@ pub struct SolveOptions {
     /// Seconds per time step of the baselines (CFLA, CFLA2, CCF); travel
     /// and work are rounded up to whole steps.
     pub baseline_step: f64,
+    /// Stops the run from another thread (see [`Cancel`]): it then returns
+    /// soon after as if a limit had ended it, its reason or `stopped_by`
+    /// starting with "cancelled". Changes nothing else and is never
+    /// written to any output; None by default and from the problem.
+    pub cancel: Option<Cancel>,
 }
 
 impl Default for SolveOptions {
@@ -84,6 +90,7 @@ impl Default for SolveOptions {
             evaluate: s.evaluate,
             improve: s.improve,
             baseline_step: 1.0,
+            cancel: None,
         }
     }
 }
@@ -121,6 +128,7 @@ impl SolveOptions {
             expand_iterations: self.expand_iterations,
             evaluate: self.evaluate,
             improve: self.improve,
+            cancel: self.cancel.clone(),
         }
     }
 }
@@ -210,6 +218,7 @@ impl<'p> Solver<'p> {
             seed: o.seed,
             time_limit: o.time_limit,
             step: o.baseline_step,
+            cancel: o.cancel.clone(),
         };
         let run = match self.motion {
             Some(m) => baselines::run_with(self.problem, m, &options),

@@ -654,6 +654,7 @@ fn every_run_replays_and_every_complete_run_verifies_on_random_problems() {
                 seed,
                 step: [1.0, 0.5, 2.5][seed as usize % 3],
                 time_limit: None,
+                cancel: None,
             };
             let r = run(&problem, &options);
             replay(&problem, &r, &options);

@@ -9,6 +9,7 @@ use super::Evaluate;
 use crate::problem::traits::trait_unmet;
 use crate::problem::{Allocation, Problem, RobotId, TaskId};
 use crate::schedule::{Schedule, Scheduler};
+use crate::stop::Deadline;
 
 /// The children worth generating: a robot on a task that still lacks a
 /// trait the robot has.
@@ -57,9 +58,10 @@ pub(super) struct Expansion<'e, 'a> {
     pub(super) alloc: &'e Allocation,
     pub(super) schedule: Option<&'e Schedule>,
     pub(super) candidates: &'e [(TaskId, RobotId)],
-    /// When the run's time is up: scheduling stops there (an expansion of
-    /// 400 x 400 children must not run far past the limit).
-    pub(super) deadline: Option<Instant>,
+    /// When the run's time is up (or it is cancelled): scheduling stops
+    /// there (an expansion of 400 x 400 children must not run far past the
+    /// limit).
+    pub(super) deadline: Deadline,
 }
 
 /// Children scheduled at once, between two looks at the clock.
@@ -69,12 +71,12 @@ const CLOCK_BATCH: usize = 2048;
 /// `deadline` passes first.
 fn batched(
     items: &[usize],
-    deadline: Option<Instant>,
+    deadline: &Deadline,
     f: impl Fn(usize) -> Makespan + Sync,
 ) -> Option<Vec<Makespan>> {
     let mut out = Vec::with_capacity(items.len());
     for batch in items.chunks(CLOCK_BATCH) {
-        if deadline.is_some_and(|d| Instant::now() >= d) {
+        if deadline.passed() {
             return None;
         }
         out.par_extend(batch.par_iter().map(|&i| f(i)));
@@ -119,7 +121,7 @@ pub(super) fn schedule_children(
         };
         let Some((k, estimator)) = deferred else {
             let every: Vec<usize> = (0..e.candidates.len()).collect();
-            let all = batched(&every, e.deadline, schedule)?;
+            let all = batched(&every, &e.deadline, schedule)?;
             return Some((Some(parent.clone()), all));
         };
         let mut out: Vec<Makespan> = e
@@ -143,7 +145,7 @@ pub(super) fn schedule_children(
         // Those the estimate could not bound may still have a schedule.
         now.extend((0..out.len()).filter(|&i| out[i] == Makespan::Scheduled(None)));
         now.sort_unstable();
-        let scheduled = batched(&now, e.deadline, schedule)?;
+        let scheduled = batched(&now, &e.deadline, schedule)?;
         for (i, m) in now.into_iter().zip(scheduled) {
             out[i] = m;
         }

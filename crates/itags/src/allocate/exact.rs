@@ -31,6 +31,7 @@ use crate::problem::traits::unmet;
 use crate::problem::{Algorithm, Allocation, PlannerKind, Problem, RobotId, TaskId};
 use crate::schedule::{Schedule, Scheduler};
 use crate::solution::Status;
+use crate::stop::{Deadline, CANCELLED};
 
 /// Coalitions are robot bit masks, enumerated exhaustively per task.
 const MAX_ROBOTS: usize = 20;
@@ -153,7 +154,7 @@ struct Bb<'a> {
     incumbent: f64,
     best: Option<Vec<(usize, u32)>>,
     nodes: u64,
-    deadline: Option<Instant>,
+    deadline: Deadline,
     /// The nodes it may search (what the node limit leaves after ITAGS).
     budget: Option<u64>,
     stopped: bool,
@@ -228,7 +229,7 @@ impl Bb<'_> {
 
     fn search(&mut self, p: &mut Prefix) {
         if self.budget.is_some_and(|b| self.nodes >= b)
-            || (self.nodes % 1024 == 0 && self.deadline.is_some_and(|d| Instant::now() >= d))
+            || (self.nodes % 1024 == 0 && self.deadline.passed())
         {
             self.stopped = true;
         }
@@ -354,7 +355,7 @@ pub(super) fn run(
         );
         return out.outcome(stats, (Status::Limit, Some(why), None));
     }
-    let deadline = options.time_limit.and_then(|t| clock.checked_add(t));
+    let deadline = Deadline::after(clock, options.time_limit, options.cancel.as_ref());
     let itags = SearchOptions {
         sequential: false,
         improve: None,
@@ -373,7 +374,7 @@ pub(super) fn run(
     let budget = options
         .node_limit
         .map(|n| n.saturating_sub(first.stats.expanded));
-    let bb = branch_and_bound(problem, motion, itags_makespan, (deadline, budget));
+    let bb = branch_and_bound(problem, motion, itags_makespan, (&deadline, budget));
     stats.scheduling_seconds += t.elapsed().as_secs_f64();
     let found = match bb
         .best
@@ -403,6 +404,7 @@ pub(super) fn run(
     }
     let limit = || {
         match options.node_limit {
+        _ if deadline.cancelled() => CANCELLED.to_string(),
         Some(n) if budget.is_some_and(|b| bb.nodes >= b) => format!(
             "node limit of {n} nodes reached ({} expanded by ITAGS, {} searched by the branch and bound)",
             first.stats.expanded, bb.nodes
@@ -431,7 +433,7 @@ fn branch_and_bound<'a>(
     problem: &'a Problem,
     motion: &Motion,
     incumbent: Option<f64>,
-    (deadline, budget): (Option<Instant>, Option<u64>),
+    (deadline, budget): (&Deadline, Option<u64>),
 ) -> Bb<'a> {
     let (n, robots) = (problem.tasks().len(), problem.robots().len());
     let times = Times::new(problem, motion);
@@ -449,7 +451,7 @@ fn branch_and_bound<'a>(
         incumbent: incumbent.unwrap_or(f64::INFINITY),
         best: None,
         nodes: 0,
-        deadline,
+        deadline: deadline.clone(),
         budget,
         stopped: false,
         frontier: f64::INFINITY,

@@ -18,6 +18,7 @@ use rayon::prelude::*;
 
 use crate::problem::traits::task_mismatch;
 use crate::problem::{Allocation, Problem, RobotId, TaskId};
+use crate::stop::Deadline;
 use crate::schedule::{Schedule, Scheduler};
 
 /// One step of the local search.
@@ -115,7 +116,8 @@ pub(super) struct Improved {
     pub(super) evaluated: u64,
 }
 
-/// Improves `(alloc, schedule)` until a local optimum or `deadline`, with
+/// Improves `(alloc, schedule)` until a local optimum or `deadline` (its
+/// instant or its cancel flag), with
 /// `iterations` of tabu search per neighbour, kicks drawn from `seed`;
 /// `found(makespan)` hears of each new incumbent.
 pub(super) fn improve(
@@ -123,7 +125,7 @@ pub(super) fn improve(
     (iterations, seed): (usize, u64),
     (alloc, schedule): (Allocation, Schedule),
     clock: Instant,
-    deadline: Instant,
+    deadline: &Deadline,
     mut found: impl FnMut(f64),
 ) -> Improved {
     let problem = scheduler.problem();
@@ -138,7 +140,7 @@ pub(super) fn improve(
     'outer: loop {
         let moves = moves(problem, &out.alloc);
         for batch in moves.chunks(BATCH) {
-            if Instant::now() >= deadline {
+            if deadline.passed() {
                 return out;
             }
             let (alloc, incumbent) = (&out.alloc, &out.schedule);
@@ -162,7 +164,7 @@ pub(super) fn improve(
             }
         }
         for round in 0..IDLE_KICKS {
-            if Instant::now() >= deadline {
+            if deadline.passed() {
                 return out;
             }
             let kicks = seed ^ (out.improvements << 8 | round as u64);

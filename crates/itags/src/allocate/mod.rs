@@ -30,6 +30,7 @@ use crate::motion::Motion;
 use crate::problem::{Allocation, PlannerKind, Problem};
 use crate::schedule::{Schedule, TabuParams};
 use crate::solution::{SolutionFile, Status};
+use crate::stop::Cancel;
 
 /// Everything a search depends on. Same options and problem: same result.
 #[derive(Clone, Debug, PartialEq)]
@@ -73,6 +74,9 @@ pub struct SearchOptions {
     /// the time limit) by a local search over allocations; None: stop at
     /// the first, as the paper's algorithm does.
     pub improve: Option<Duration>,
+    /// Raised from another thread, ends the search soon after, as a limit
+    /// does (see [`Cancel`]). Never written to any output.
+    pub cancel: Option<Cancel>,
 }
 
 impl Default for SearchOptions {
@@ -91,6 +95,7 @@ impl Default for SearchOptions {
             expand_iterations: 10,
             evaluate: Evaluate::DEFAULT,
             improve: None,
+            cancel: None,
         }
     }
 }

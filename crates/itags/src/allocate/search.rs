@@ -23,6 +23,7 @@ use crate::problem::{Algorithm, Allocation, PlannerKind, Problem, RobotId, TaskI
 use crate::schedule::solution::{solution_file, unsolved_file};
 use crate::schedule::{lower_bound, Schedule, Scheduler};
 use crate::solution::Status;
+use crate::stop::{Deadline, CANCELLED};
 
 pub(super) fn run(
     problem: &Problem,
@@ -31,8 +32,8 @@ pub(super) fn run(
     clock: Instant,
     progress: impl FnMut(&Progress),
 ) -> SearchOutcome {
-    let deadline = options.time_limit.and_then(|t| clock.checked_add(t));
-    let scheduler = Scheduler::new(problem, motion, options.tabu).with_deadline(deadline);
+    let deadline = Deadline::after(clock, options.time_limit, options.cancel.as_ref());
+    let scheduler = Scheduler::new(problem, motion, options.tabu).until(deadline.clone());
     let search = Search {
         problem,
         options,
@@ -90,8 +91,8 @@ struct Search<'a, F> {
     progress: F,
     last_report: Instant,
     /// When expansions stop scheduling children: the time limit, or the
-    /// end of an improvement budget.
-    deadline: Option<Instant>,
+    /// end of an improvement budget; and the cancel flag.
+    deadline: Deadline,
     /// The best makespan found so far, while improving.
     incumbent: Option<f64>,
 }
@@ -120,6 +121,9 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
     fn search(&mut self) -> Ending {
         let (problem, motion) = (self.problem, self.motion);
         let detours = self.options.planner == PlannerKind::Straight;
+        if self.deadline.cancelled() {
+            return (Status::Limit, Some(CANCELLED.to_string()), None);
+        }
         if let Some(reason) = timed(&mut self.scheduling, || {
             reachability(problem, motion, detours)
         }) {
@@ -139,7 +143,9 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
                 match self.complete(alloc, schedule) {
                     Some(found) => {
                         // Past the limit, its tabu search was cut short.
-                        if let Some(l) = self.options.time_limit {
+                        if self.deadline.cancelled() {
+                            self.stats.stopped_by = Some(CANCELLED.to_string());
+                        } else if let Some(l) = self.options.time_limit {
                             if self.clock.elapsed() >= l {
                                 self.stats.stopped_by = Some(time_limit_reached(l));
                             }
@@ -304,22 +310,21 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
         // At most the longest solver time there is, so that it stays an
         // instant (a library caller may pass Duration::MAX).
         let budget = budget.min(Duration::from_secs_f64(ranges::SECONDS));
-        let mut deadline = Instant::now() + budget;
-        let by_limit = self.deadline.is_some_and(|l| l <= deadline);
-        if let Some(l) = self.deadline.filter(|_| by_limit) {
-            deadline = l;
-        }
+        let end = Instant::now() + budget;
+        let by_limit = self.deadline.at().is_some_and(|l| l <= end);
+        let deadline = self.deadline.until(end);
         // Expansions stop at the budget too.
-        self.deadline = Some(deadline);
+        self.deadline = deadline.clone();
         let mut report = ImproveStats {
             first_makespan: first.1.makespan,
             ..ImproveStats::default()
         };
-        let mut best = self.local(first, deadline, &mut report);
+        let mut best = self.local(first, &deadline, &mut report);
         let stop = loop {
             self.incumbent = Some(best.1.makespan);
-            if Instant::now() >= deadline {
-                break by_limit.then(|| self.limit_before_expanding()).flatten();
+            if deadline.passed() {
+                let limit = by_limit || deadline.cancelled();
+                break limit.then(|| self.limit_before_expanding()).flatten();
             }
             let (node, alloc, schedule, hash) = match self.next() {
                 Next::Empty => {
@@ -351,7 +356,7 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
                 {
                     report.improvements += 1;
                     report.last_improvement_seconds = Some(self.clock.elapsed().as_secs_f64());
-                    best = self.local(found, deadline, &mut report);
+                    best = self.local(found, &deadline, &mut report);
                 }
                 continue;
             }
@@ -369,7 +374,7 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
     fn local(
         &mut self,
         found: (Allocation, Schedule),
-        deadline: Instant,
+        deadline: &Deadline,
         report: &mut ImproveStats,
     ) -> (Allocation, Schedule) {
         let (clock, iterations) = (self.clock, self.options.tabu.iterations);
@@ -404,8 +409,12 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
         (out.alloc, out.schedule)
     }
 
-    /// The time and node limits, checked as each node is popped.
+    /// The cancel flag, the time and node limits, checked as each node is
+    /// popped.
     fn limit_before_expanding(&self) -> Option<String> {
+        if self.deadline.cancelled() {
+            return Some(CANCELLED.to_string());
+        }
         if let Some(limit) = self.options.time_limit {
             if self.clock.elapsed() >= limit {
                 return Some(time_limit_reached(limit));
@@ -553,7 +562,7 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
             .collect();
         let key = |i: usize, makespan: f64| self.key(mismatches[i], makespan);
         let mut scheduling = 0.0;
-        let deadline = self.deadline;
+        let deadline = self.deadline.clone();
         let scheduled = schedule_children(
             &Expansion {
                 scheduler: &self.scheduler,

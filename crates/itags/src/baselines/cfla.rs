@@ -61,7 +61,7 @@ pub(crate) fn run<'g, 'p>(g: &'g Graph<'p>, improved: bool, clock: &Clock) -> Si
                 continue;
             }
             let Ok(found) = ecf(&tl, &robots, t, k, clock) else {
-                return finish(tl, &robots, Stop::Limit, k);
+                return finish(tl, &robots, clock.limit(), k);
             };
             let Some(e) = found else { continue };
             let degree = degree(&tl, &robots, &e, &weights);
@@ -317,7 +317,7 @@ mod tests {
         // Workloads 1, 1, 1, 5: z = (w - 1) / 4 = 0, 0, 0, 1.
         let p = problem();
         let motion = Motion::new(&p, PlannerKind::Straight, 0);
-        let mut g = Graph::build(&p, &motion, 1.0, None).unwrap();
+        let mut g = Graph::build(&p, &motion, 1.0, &Default::default()).unwrap();
         assert_eq!(look_ahead_weights(&g, true), vec![2.0; 4]);
         assert_eq!(look_ahead_weights(&g, false), vec![1.0; 4]);
         g.workload = vec![1.0, 1.0, 1.0, 5.0];
@@ -332,9 +332,11 @@ mod tests {
         // 2 + 2 = 4: a. The durations do not change (u scales with w).
         let p = problem();
         let motion = Motion::new(&p, PlannerKind::Straight, 0);
-        let mut g = Graph::build(&p, &motion, 1.0, None).unwrap();
+        let mut g = Graph::build(&p, &motion, 1.0, &Default::default()).unwrap();
         g.workload = vec![1.0, 1.0, 1.0, 5.0];
-        let clock = Clock { deadline: None };
+        let clock = Clock {
+            deadline: Default::default(),
+        };
         let first = |improved| {
             let sim = run(&g, improved, &clock);
             assert_eq!(sim.stop, Stop::Done);

@@ -116,6 +116,7 @@ use crate::problem::{Algorithm, Allocation, PlannerKind, PointId, Problem, Robot
 use crate::schedule::solution::unsolved_file;
 use crate::schedule::Schedule;
 use crate::solution::{SolutionFile, Status};
+use crate::stop::{Cancel, Deadline, CANCELLED};
 
 use serde::Serialize;
 
@@ -178,6 +179,9 @@ pub struct BaselineOptions {
     pub step: f64,
     /// Wall-time limit; the run then ends with status `limit`.
     pub time_limit: Option<Duration>,
+    /// Raised from another thread, ends the run soon after with status
+    /// `limit` (see [`Cancel`]). Never written to any output.
+    pub cancel: Option<Cancel>,
 }
 
 impl BaselineOptions {
@@ -198,6 +202,7 @@ impl Default for BaselineOptions {
             seed: 0,
             step: 1.0,
             time_limit: None,
+            cancel: None,
         }
     }
 }
@@ -303,6 +308,8 @@ pub(crate) enum Stop {
     Stuck,
     Horizon,
     Limit,
+    /// The caller raised the [`Cancel`] flag.
+    Cancelled,
 }
 
 /// The end of a simulation: what was committed, why it stopped, at which
@@ -314,14 +321,23 @@ pub(crate) struct Sim<'g, 'p> {
     pub why: Vec<String>,
 }
 
-/// The time limit, checked between steps.
+/// The time limit and the cancel flag, checked between steps.
 pub(crate) struct Clock {
-    deadline: Option<Instant>,
+    pub deadline: Deadline,
 }
 
 impl Clock {
     pub fn expired(&self) -> bool {
-        self.deadline.is_some_and(|d| Instant::now() >= d)
+        self.deadline.passed()
+    }
+
+    /// Which limit an expired clock stopped at.
+    pub fn limit(&self) -> Stop {
+        if self.deadline.cancelled() {
+            Stop::Cancelled
+        } else {
+            Stop::Limit
+        }
     }
 
     /// Why a simulation stops at step `k`, if it does: every task complete,
@@ -330,7 +346,7 @@ impl Clock {
         if tl.all_complete(k) {
             Some(Stop::Done)
         } else if self.expired() {
-            Some(Stop::Limit)
+            Some(self.limit())
         } else if k > tl.g.horizon {
             Some(Stop::Horizon)
         } else {
@@ -374,7 +390,7 @@ fn run_from(
     clock: Instant,
 ) -> BaselineRun {
     let limit = Clock {
-        deadline: options.time_limit.and_then(|d| clock.checked_add(d)),
+        deadline: Deadline::after(clock, options.time_limit, options.cancel.as_ref()),
     };
     let mut stats = BaselineStats {
         tasks: problem.tasks().len() as u64,
@@ -388,10 +404,14 @@ fn run_from(
         let run = unstarted(problem, Status::Incomplete, why, stats);
         return with_motion(run, motion, clock, options);
     }
-    let graph = Graph::build(problem, motion, options.step, limit.deadline);
+    let graph = Graph::build(problem, motion, options.step, &limit.deadline);
     stats.preprocessing_seconds = clock.elapsed().as_secs_f64();
     let Some(graph) = graph else {
-        let why = "the time limit passed while building the complete graph".to_string();
+        let why = if limit.deadline.cancelled() {
+            format!("{CANCELLED} while building the complete graph")
+        } else {
+            "the time limit passed while building the complete graph".to_string()
+        };
         let run = unstarted(problem, Status::Limit, why, stats);
         return with_motion(run, motion, clock, options);
     };
@@ -443,13 +463,16 @@ fn conclude(problem: &Problem, motion: &Motion, sim: Sim, mut stats: BaselineSta
             format!("the horizon of {} steps was reached", tl.g.horizon),
         ),
         Stop::Limit => (Status::Limit, format!("the time limit was reached at {at}")),
+        Stop::Cancelled => (Status::Limit, format!("{CANCELLED} at {at}")),
     };
-    let reason = format!(
-        "{} of {n} tasks completed; {headline}{}{}",
-        stats.tasks_completed,
-        if sim.why.is_empty() { "" } else { ": " },
-        sim.why.join("; ")
-    );
+    let why = if sim.why.is_empty() { "" } else { ": " };
+    let done = stats.tasks_completed;
+    // A cancelled run's reason starts with "cancelled", whatever ended it.
+    let reason = if sim.stop == Stop::Cancelled {
+        format!("{headline}; {done} of {n} tasks completed{why}{}", sim.why.join("; "))
+    } else {
+        format!("{done} of {n} tasks completed; {headline}{why}{}", sim.why.join("; "))
+    };
     BaselineRun {
         status,
         reason: Some(reason.clone()),

@@ -5,12 +5,11 @@
 //! makes w_t / u(t, c) the task's execution time when c meets its traits
 //! and is 0 otherwise.
 
-use std::time::Instant;
-
 use crate::geometry::num;
 use crate::motion::Motion;
 use crate::problem::traits::{brought, trait_unmet, unmet};
 use crate::problem::{PointId, Problem, RobotId, TaskId};
+use crate::stop::Deadline;
 
 /// The workload w_t of every task. Any constant gives the same durations;
 /// 1 makes u(t, c) the share of the task done per second.
@@ -63,12 +62,12 @@ pub(crate) struct Graph<'p> {
 impl<'p> Graph<'p> {
     /// The complete graph over the problem's locations (robot starts, task
     /// `from` and `to` points) for every species that has robots; None when
-    /// the time limit passes first.
+    /// the time limit passes (or the run is cancelled) first.
     pub fn build(
         problem: &'p Problem,
         motion: &Motion,
         step: f64,
-        deadline: Option<Instant>,
+        deadline: &Deadline,
     ) -> Option<Graph<'p>> {
         let mut locations: Vec<PointId> = problem
             .robots()
@@ -95,10 +94,11 @@ impl<'p> Graph<'p> {
             }
             *table = vec![f64::NAN; n * n];
             for i in 0..n {
-                if deadline.is_some_and(|d| Instant::now() >= d) {
-                    return None;
-                }
                 for j in i..n {
+                    // Per query: one can take a while on a large map.
+                    if deadline.passed() {
+                        return None;
+                    }
                     let l = motion
                         .length(s.into(), locations[i], locations[j])
                         .unwrap_or(f64::NAN);

@@ -46,6 +46,7 @@ use instance::Instance;
 use std::time::Instant;
 
 use crate::motion::{Motion, MotionError};
+use crate::stop::Deadline;
 use crate::problem::{Allocation, Map, Problem, RobotId, TaskId};
 
 /// Parameters of the tabu search.
@@ -121,7 +122,7 @@ pub struct Scheduler<'a> {
     /// Mutex partners of each task.
     mutex: Vec<Vec<usize>>,
     /// When tabu searches stop improving (see [`Scheduler::with_deadline`]).
-    deadline: Option<Instant>,
+    deadline: Deadline,
 }
 
 impl<'a> Scheduler<'a> {
@@ -137,7 +138,7 @@ impl<'a> Scheduler<'a> {
             motion,
             params,
             mutex,
-            deadline: None,
+            deadline: Deadline::default(),
         }
     }
 
@@ -145,14 +146,22 @@ impl<'a> Scheduler<'a> {
     /// best order found by then: a schedule as valid as any, only less
     /// improved. A run's time limit then holds even while one large
     /// allocation is scheduled (ITAGS_S's, of a thousand tasks, took 0.4 s).
-    pub fn with_deadline(mut self, deadline: Option<Instant>) -> Scheduler<'a> {
+    pub fn with_deadline(self, deadline: Option<Instant>) -> Scheduler<'a> {
+        let cancel = self.deadline.cancel();
+        self.until(Deadline::new(deadline, cancel))
+    }
+
+    /// The same scheduler, whose tabu searches stop as
+    /// [`with_deadline`](Scheduler::with_deadline) says at `deadline`'s
+    /// instant or as soon as its cancel flag is raised.
+    pub(crate) fn until(mut self, deadline: Deadline) -> Scheduler<'a> {
         self.deadline = deadline;
         self
     }
 
-    /// Whether the deadline has passed.
+    /// Whether the deadline has passed (or the run was cancelled).
     fn past_deadline(&self) -> bool {
-        self.deadline.is_some_and(|d| Instant::now() >= d)
+        self.deadline.passed()
     }
 
     /// The problem this scheduler serves.
