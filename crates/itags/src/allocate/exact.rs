@@ -92,9 +92,18 @@ impl Times {
     }
 }
 
+/// Masks tried between two looks at the deadline.
+const MASK_BATCH: u32 = 1 << 16;
+
 /// The minimal coalitions of each task that can execute it (a milestone's
-/// is the empty one), as robot masks, fewest members first.
-fn minimal_coalitions(problem: &Problem, times: &Times) -> Vec<Vec<(u32, f64)>> {
+/// is the empty one), as robot masks, fewest members first; None when
+/// `deadline` passes first (with 20 robots, a million masks per task take
+/// seconds).
+fn minimal_coalitions(
+    problem: &Problem,
+    times: &Times,
+    deadline: &Deadline,
+) -> Option<Vec<Vec<(u32, f64)>>> {
     let (y, q) = (problem.desired_traits(), problem.robot_traits());
     let robots = problem.robots().len();
     let traits = problem.traits().len();
@@ -113,22 +122,28 @@ fn minimal_coalitions(problem: &Problem, times: &Times) -> Vec<Vec<(u32, f64)>> 
             out.push(vec![(0, task.duration)]);
             continue;
         }
-        let mut list: Vec<(u32, f64)> = (1..1u32 << robots)
-            .filter(|&m| meets(t, m))
-            .filter(|&m| (0..robots).all(|r| m >> r & 1 == 0 || !meets(t, m & !(1 << r))))
-            .map(|m| {
-                let exec = (0..robots)
-                    .filter(|&r| m >> r & 1 == 1)
-                    .map(|r| times.exec[r * times.n + t])
-                    .fold(task.duration, f64::max);
-                (m, exec)
-            })
-            .filter(|&(_, e)| !e.is_nan())
-            .collect();
+        let mut list: Vec<(u32, f64)> = Vec::new();
+        for m in 1..1u32 << robots {
+            if m % MASK_BATCH == 0 && deadline.passed() {
+                return None;
+            }
+            let minimal =
+                meets(t, m) && (0..robots).all(|r| m >> r & 1 == 0 || !meets(t, m & !(1 << r)));
+            if !minimal {
+                continue;
+            }
+            let exec = (0..robots)
+                .filter(|&r| m >> r & 1 == 1)
+                .map(|r| times.exec[r * times.n + t])
+                .fold(task.duration, f64::max);
+            if !exec.is_nan() {
+                list.push((m, exec));
+            }
+        }
         list.sort_by_key(|&(m, _)| (m.count_ones(), m));
         out.push(list);
     }
-    out
+    Some(out)
 }
 
 /// A schedule prefix: what is appended so far, and when each robot is free.
@@ -437,7 +452,10 @@ fn branch_and_bound<'a>(
 ) -> Bb<'a> {
     let (n, robots) = (problem.tasks().len(), problem.robots().len());
     let times = Times::new(problem, motion);
-    let coalitions = minimal_coalitions(problem, &times);
+    let coalitions = minimal_coalitions(problem, &times, deadline);
+    // Stopped before the search began, nothing is bounded beyond what was
+    // known: a frontier of 0 leaves the lower bound as it was.
+    let stopped = coalitions.is_none();
     let mut mutex = vec![0u64; n];
     for &(a, b) in problem.mutex() {
         mutex[a.index()] |= 1 << b.index();
@@ -446,15 +464,15 @@ fn branch_and_bound<'a>(
     let mut bb = Bb {
         problem,
         times,
-        coalitions,
+        coalitions: coalitions.unwrap_or_default(),
         mutex,
         incumbent: incumbent.unwrap_or(f64::INFINITY),
         best: None,
         nodes: 0,
         deadline: deadline.clone(),
         budget,
-        stopped: false,
-        frontier: f64::INFINITY,
+        stopped,
+        frontier: if stopped { 0.0 } else { f64::INFINITY },
     };
     let mut prefix = Prefix {
         done: 0,
@@ -464,7 +482,9 @@ fn branch_and_bound<'a>(
         order: Vec::with_capacity(n),
         makespan: 0.0,
     };
-    bb.search(&mut prefix);
+    if !stopped {
+        bb.search(&mut prefix);
+    }
     bb
 }
 

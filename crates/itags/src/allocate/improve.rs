@@ -18,8 +18,8 @@ use rayon::prelude::*;
 
 use crate::problem::traits::task_mismatch;
 use crate::problem::{Allocation, Problem, RobotId, TaskId};
-use crate::stop::Deadline;
 use crate::schedule::{Schedule, Scheduler};
+use crate::stop::Deadline;
 
 /// One step of the local search.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

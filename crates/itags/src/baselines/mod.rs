@@ -469,9 +469,15 @@ fn conclude(problem: &Problem, motion: &Motion, sim: Sim, mut stats: BaselineSta
     let done = stats.tasks_completed;
     // A cancelled run's reason starts with "cancelled", whatever ended it.
     let reason = if sim.stop == Stop::Cancelled {
-        format!("{headline}; {done} of {n} tasks completed{why}{}", sim.why.join("; "))
+        format!(
+            "{headline}; {done} of {n} tasks completed{why}{}",
+            sim.why.join("; ")
+        )
     } else {
-        format!("{done} of {n} tasks completed; {headline}{why}{}", sim.why.join("; "))
+        format!(
+            "{done} of {n} tasks completed; {headline}{why}{}",
+            sim.why.join("; ")
+        )
     };
     BaselineRun {
         status,

@@ -46,8 +46,8 @@ use instance::Instance;
 use std::time::Instant;
 
 use crate::motion::{Motion, MotionError};
-use crate::stop::Deadline;
 use crate::problem::{Allocation, Map, Problem, RobotId, TaskId};
+use crate::stop::Deadline;
 
 /// Parameters of the tabu search.
 #[derive(Clone, Copy, Debug, PartialEq)]
