@@ -15,7 +15,7 @@ use itags::geometry::Point;
 use itags::problem::{read_allocation, to_pretty_json, AllocationError, PlannerKind, SpeciesId};
 use itags::solution::SolutionFile;
 use itags::solve::{Algorithm, Choices, Evaluate, Solver};
-// CANCEL-STUB use itags::Cancel;
+use itags::Cancel;
 
 mod input;
 mod run;
@@ -85,14 +85,14 @@ fn solve<'py>(
         seed: whole(seed, "seed", 0)?,
     };
     let problem = input::problem_warned(py, &source(problem, "problem")?)?;
-    let options = choices
+    let mut options = choices
         .options(&problem, str::to_string)
         .map_err(PyValueError::new_err)?;
-    // CANCEL-STUB let cancel = Cancel::new();
-    // CANCEL-STUB options.cancel = Some(cancel.clone());
+    let cancel = Cancel::new();
+    options.cancel = Some(cancel.clone());
     let text = run::detached(
         py,
-        || (),
+        || cancel.cancel(),
         || to_pretty_json(&Solver::new(&problem, options).solve().solution),
     )?;
     from_json(py, &text)
