@@ -74,7 +74,8 @@ pub enum MapSpec {
 
 /// `map` as an object: an inline map (`bounds`, with optional `obstacles`
 /// and `regions`), a map file (`file` and `format`, optional `scale`) or a
-/// ROS map (`ros`, optional `blocks` and `unknown`): one of the three.
+/// ROS map (`ros`, optional `blocks`, `unknown` and `convention`): one of
+/// the three.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct MapObject {
     /// `map.bounds`: the rectangle every free point lies in; required for an
@@ -113,6 +114,11 @@ pub struct MapObject {
     /// map's unknown cells are.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub unknown: Option<String>,
+    /// `map.convention`: `"map_server"` (the default) or `"grstapse"`: how a
+    /// ROS map's YAML file and image are read (grstapse reads the image's
+    /// rows from the bottom of the map and a sample below 127 as occupied).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub convention: Option<String>,
 }
 
 /// `map.bounds`: an axis-aligned rectangle, in map units (metres).

@@ -336,6 +336,9 @@ pub enum MapSource {
         /// `unknown` as written: whether unknown cells block (default
         /// blocked).
         unknown: Option<ros::UnknownCells>,
+        /// `convention` as written: how the YAML file and image are read
+        /// (default `map_server`'s way).
+        convention: Option<ros::MapConvention>,
     },
 }
 

@@ -119,7 +119,12 @@ fn map_spec(p: &Problem) -> MapSpec {
         }),
         Map::File {
             file,
-            source: MapSource::Ros { blocks, unknown },
+            source:
+                MapSource::Ros {
+                    blocks,
+                    unknown,
+                    convention,
+                },
             ..
         } => MapSpec::Object(MapObject {
             ros: Some(file.clone()),
@@ -127,6 +132,7 @@ fn map_spec(p: &Problem) -> MapSpec {
                 .as_ref()
                 .map(|b| b.iter().map(|&s| space_name(p, s)).collect()),
             unknown: unknown.map(|u| u.name().to_string()),
+            convention: convention.map(|c| c.name().to_string()),
             ..MapObject::default()
         }),
     }

@@ -1,10 +1,12 @@
 //! Problems written for other tools, read into `itags-problem/1` documents:
-//! [`mrta`], the published multi-robot task allocation benchmark form.
+//! [`mrta`], the published multi-robot task allocation benchmark form, and
+//! [`grstapse`], the ITAGS problem inputs of the authors' grstapse.
 //!
 //! An importer never drops what it cannot express: it fails with an
 //! [`ImportError`] that names the offending entry, and says in
 //! [`Imported::warnings`] where the result differs from the source.
 
+pub mod grstapse;
 pub mod mrta;
 
 use crate::problem::file::ProblemFile;

@@ -14,13 +14,20 @@
 //!
 //! The blocked cells become obstacle polygons (`outline.rs`), so every
 //! planner and the verifier work on a grid map as on any polygon map.
+//!
+//! A map may instead be read as grstapse reads it ([`MapConvention::Grstapse`],
+//! for problems imported from it): only `image`, `resolution` and the origin's
+//! x and y are read, the image must be a PGM of at most 255 grey levels, its
+//! first row is the *bottom* of the map (row j from the top holds y in
+//! `[y0 + j res, y0 + (j + 1) res)`), and a sample below 127 is occupied,
+//! any other free (no unknown cells).
 
 use std::path::{Path, PathBuf};
 
 mod pgm;
 mod yaml;
 
-pub use yaml::read_yaml;
+pub use yaml::{read_yaml, read_yaml_as};
 
 use super::outline;
 use crate::geometry::{Point, Rect};
@@ -86,6 +93,47 @@ pub enum UnknownCells {
 fn unknown_cells_name(s: &str) -> crate::names::UnknownName {
     crate::names::unknown::<UnknownCells>("value of \"unknown\"", s)
 }
+
+/// How a ROS map's YAML file and image are read (`map.convention`).
+#[derive(
+    Clone,
+    Copy,
+    Debug,
+    Default,
+    PartialEq,
+    Eq,
+    strum::Display,
+    strum::EnumIter,
+    strum::EnumString,
+    strum::IntoStaticStr,
+)]
+#[strum(parse_err_ty = crate::names::UnknownName, parse_err_fn = convention_name)]
+pub enum MapConvention {
+    /// As Nav2's `map_server` (the default): the first image row is the top
+    /// of the map, occupancy from `negate` and the thresholds.
+    #[default]
+    #[strum(serialize = "map_server")]
+    MapServer,
+    /// As grstapse's PGM environment: the first image row is the bottom of
+    /// the map, a sample below [`GRSTAPSE_OBSTACLE_BELOW`] is occupied and
+    /// any other free; `negate`, the thresholds and `mode` are not read.
+    #[strum(serialize = "grstapse")]
+    Grstapse,
+}
+
+fn convention_name(s: &str) -> crate::names::UnknownName {
+    crate::names::unknown::<MapConvention>("value of \"convention\"", s)
+}
+
+impl MapConvention {
+    /// The name in files (`map.convention`).
+    pub fn name(self) -> &'static str {
+        self.into()
+    }
+}
+
+/// grstapse's obstacle test: a PGM sample below this is an obstacle.
+pub const GRSTAPSE_OBSTACLE_BELOW: u16 = 127;
 
 impl UnknownCells {
     /// The name in files (`map.unknown`).
@@ -434,10 +482,46 @@ pub fn grid(meta: &MapYaml, image: &Image) -> OccupancyGrid {
     }
 }
 
+/// The occupancy grid of a decoded PGM image as grstapse reads it: the
+/// image's first row becomes the grid's bottom row, a sample below
+/// [`GRSTAPSE_OBSTACLE_BELOW`] is occupied (100), any other free (0).
+/// Refuses images of more than 255 grey levels, which grstapse reads one
+/// byte at a time.
+pub fn grstapse_grid(
+    meta: &MapYaml,
+    image: &Image,
+    file: &str,
+) -> Result<OccupancyGrid, RosMapError> {
+    if image.channels != 1 || image.max > 255 {
+        return Err(format_error(
+            file,
+            None,
+            "grstapse reads greyscale PGM images of one byte per sample (a maximum value of at most 255)",
+        ));
+    }
+    let data = image
+        .samples
+        .iter()
+        .map(|&v| if v < GRSTAPSE_OBSTACLE_BELOW { 100 } else { 0 })
+        .collect();
+    Ok(OccupancyGrid {
+        width: image.width,
+        height: image.height,
+        resolution: meta.resolution,
+        origin: Point::new(meta.origin[0], meta.origin[1]),
+        data,
+    })
+}
+
 /// Reads a map: its YAML file at `path`, then the image it names (relative
 /// to the YAML file's folder). Errors name the file, and the line where
 /// there is one.
 pub fn load(path: &Path) -> Result<OccupancyGrid, RosMapError> {
+    load_as(path, MapConvention::MapServer)
+}
+
+/// Reads a map as [`load`] does, under `convention`.
+pub fn load_as(path: &Path, convention: MapConvention) -> Result<OccupancyGrid, RosMapError> {
     let read = |p: &Path| {
         std::fs::read(p).map_err(|source| RosMapError::Io {
             path: p.to_path_buf(),
@@ -448,8 +532,19 @@ pub fn load(path: &Path) -> Result<OccupancyGrid, RosMapError> {
     let label = path.display().to_string();
     let text = String::from_utf8(bytes)
         .map_err(|_| format_error(&label, None, "the YAML file is not UTF-8 text"))?;
-    let meta = read_yaml(&text, &label)?;
+    let meta = read_yaml_as(&text, &label, convention)?;
     let image_path = path.parent().unwrap_or(Path::new(".")).join(&meta.image);
-    let image = decode_image(&read(&image_path)?, &image_path.display().to_string())?;
-    Ok(grid(&meta, &image))
+    let bytes = read(&image_path)?;
+    let image_label = image_path.display().to_string();
+    match convention {
+        MapConvention::MapServer => Ok(grid(&meta, &decode_image(&bytes, &image_label)?)),
+        MapConvention::Grstapse if !pgm::is_pgm(&bytes) => Err(format_error(
+            &image_label,
+            None,
+            "grstapse reads PGM images only (P2 or P5)",
+        )),
+        MapConvention::Grstapse => {
+            grstapse_grid(&meta, &decode_image(&bytes, &image_label)?, &image_label)
+        }
+    }
 }

@@ -2,7 +2,7 @@
 //! files use (`#` comments, `[a, b, c]` lists, quoted strings), read into
 //! [`MapYaml`] with errors that name the file, the line and the fix.
 
-use super::{format_error, MapMode, MapYaml, RosMapError};
+use super::{format_error, MapConvention, MapMode, MapYaml, RosMapError};
 use crate::problem::diagnostic::edit_distance;
 
 /// A value of the flat YAML `map_server` files use: a scalar (quotes
@@ -253,6 +253,18 @@ fn number(s: &str) -> Option<f64> {
 /// Reads the metadata of a map from its YAML text; errors carry `file` and
 /// the line.
 pub fn read_yaml(text: &str, file: &str) -> Result<MapYaml, RosMapError> {
+    read_yaml_as(text, file, MapConvention::MapServer)
+}
+
+/// Reads the metadata of a map as `convention` does: grstapse reads only
+/// `image`, `resolution` and the first two numbers of `origin` (the yaw is
+/// not read), so `negate`, the thresholds and `mode` are neither required
+/// nor read (the result has `map_server`'s defaults, unused).
+pub fn read_yaml_as(
+    text: &str,
+    file: &str,
+    convention: MapConvention,
+) -> Result<MapYaml, RosMapError> {
     let keys = Keys {
         file,
         entries: entries(text, file)?,
@@ -282,7 +294,18 @@ pub fn read_yaml(text: &str, file: &str) -> Result<MapYaml, RosMapError> {
             format!("resolution is {resolution}; it must be a positive number of metres per cell"),
         ));
     }
-    let origin = origin(&keys)?;
+    let origin = origin(&keys, convention)?;
+    if convention == MapConvention::Grstapse {
+        return Ok(MapYaml {
+            image,
+            resolution,
+            origin,
+            negate: false,
+            occupied_thresh: 0.65,
+            free_thresh: 0.196,
+            mode: MapMode::Trinary,
+        });
+    }
     let negate = negate(&keys)?;
     let (occ_line, occupied_thresh) = keys.number("occupied_thresh", "e.g. 0.65")?;
     let (_, free_thresh) = keys.number("free_thresh", "e.g. 0.196")?;
@@ -318,8 +341,9 @@ pub fn read_yaml(text: &str, file: &str) -> Result<MapYaml, RosMapError> {
     })
 }
 
-/// `origin: [x, y, yaw]`, with yaw 0.
-fn origin(keys: &Keys) -> Result<[f64; 3], RosMapError> {
+/// `origin: [x, y, yaw]`, with yaw 0; grstapse reads `[x, y, ...]` and
+/// ignores the rest (the yaw is then given as 0).
+fn origin(keys: &Keys, convention: MapConvention) -> Result<[f64; 3], RosMapError> {
     let file = keys.file;
     let (line, v) = keys.required(
         "origin",
@@ -329,6 +353,16 @@ fn origin(keys: &Keys) -> Result<[f64; 3], RosMapError> {
         Value::List(items) => items.iter().map(|s| number(s)).collect(),
         Value::Scalar(..) => Vec::new(),
     };
+    if convention == MapConvention::Grstapse {
+        return match items[..] {
+            [Some(x), Some(y), ..] => Ok([x, y, 0.0]),
+            _ => Err(format_error(
+                file,
+                Some(line),
+                "origin must be a list that starts with two numbers [x, y, ...]",
+            )),
+        };
+    }
     let [Some(x), Some(y), Some(yaw)] = items[..] else {
         return Err(format_error(
             file,

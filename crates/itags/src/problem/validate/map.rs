@@ -115,6 +115,7 @@ pub(super) fn map(c: &mut Checker, spec: &MapSpec, base: Option<&Path>) -> MapOu
     for (key, given) in [
         ("blocks", o.blocks.is_some()),
         ("unknown", o.unknown.is_some()),
+        ("convention", o.convention.is_some()),
     ] {
         if given {
             c.error(

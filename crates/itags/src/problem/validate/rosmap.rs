@@ -9,7 +9,7 @@ use super::{root, Checker};
 use crate::geometry::Point;
 use crate::problem::diagnostic::Diagnostic;
 use crate::problem::file::MapObject;
-use crate::problem::ros::{self, CellState, OccupancyGrid, UnknownCells};
+use crate::problem::ros::{self, CellState, MapConvention, OccupancyGrid, UnknownCells};
 use crate::problem::{Map, MapSource, Obstacle, PolygonMap, SpaceId};
 use crate::UnknownName;
 
@@ -94,9 +94,14 @@ impl GridCells {
     }
 }
 
-/// How the problem gives a ROS map: `blocks` and `unknown` as written,
-/// and the YAML file's path.
-type RosOptions = (Option<Vec<SpaceId>>, Option<UnknownCells>, PathBuf);
+/// How the problem gives a ROS map: `blocks`, `unknown` and `convention`
+/// as written, and the YAML file's path.
+struct RosOptions {
+    blocks: Option<Vec<SpaceId>>,
+    unknown: Option<UnknownCells>,
+    convention: Option<MapConvention>,
+    resolved: PathBuf,
+}
 
 /// Checks how a ROS map is referred to: alone in `map`, with sound
 /// `blocks` and `unknown`, and existing.
@@ -139,6 +144,21 @@ fn ros_options(
             None
         }
     };
+    let convention = match o.convention.as_deref().map(str::parse::<MapConvention>) {
+        None => None,
+        Some(Ok(v)) => Some(v),
+        Some(Err(UnknownName { given, known, .. })) => {
+            c.error(
+                Diagnostic::error(
+                    path.key("convention"),
+                    format!("\"convention\" is \"{given}\"; it must be {}", known.join(" or ")),
+                )
+                .help("\"map_server\" (the default) reads the map as Nav2 does, \"grstapse\" as grstapse does (see docs/maps.md)"),
+            );
+            ok = false;
+            None
+        }
+    };
     let blocks = match &o.blocks {
         None => None,
         Some(names) => {
@@ -158,7 +178,12 @@ fn ros_options(
         );
         ok = false;
     }
-    ok.then_some((blocks, unknown, resolved))
+    ok.then_some(RosOptions {
+        blocks,
+        unknown,
+        convention,
+        resolved,
+    })
 }
 
 /// A ROS map: read, and its blocked cells as obstacles of the spaces they
@@ -170,10 +195,16 @@ pub(super) fn ros_map(
     base: Option<&Path>,
 ) -> MapOutcome {
     let path = root().key("map");
-    let Some((blocks, unknown, resolved)) = ros_options(c, o, file, base) else {
+    let Some(RosOptions {
+        blocks,
+        unknown,
+        convention,
+        resolved,
+    }) = ros_options(c, o, file, base)
+    else {
         return MapOutcome::default();
     };
-    let grid = match ros::load(&resolved) {
+    let grid = match ros::load_as(&resolved, convention.unwrap_or_default()) {
         Ok(grid) => grid,
         Err(e) => {
             c.error(
@@ -212,7 +243,11 @@ pub(super) fn ros_map(
     let map = Map::File {
         file: file.to_string(),
         path: resolved,
-        source: MapSource::Ros { blocks, unknown },
+        source: MapSource::Ros {
+            blocks,
+            unknown,
+            convention,
+        },
         geometry: geometry.clone(),
     };
     MapOutcome {
