@@ -1,9 +1,9 @@
 //! `itags import`: problems written for other tools.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use itags::domain::import::{mrta, Imported};
+use itags::domain::import::{grstapse, mrta, Imported};
 use itags::problem::{to_pretty_json, Problem};
 
 use crate::common::*;
@@ -14,9 +14,28 @@ pub enum ImportFormat {
     /// The multi-robot task allocation benchmark form (Q, R, T_e, T_t,
     /// task_locations, precedence_constraints).
     Mrta,
+    /// grstapse's ITAGS problem inputs (motion_planners with PGM maps,
+    /// species, robots, tasks, precedence_constraints).
+    Grstapse,
 }
 
-pub fn import(format: ImportFormat, file: &Path, output: Option<&Path>) -> ExitCode {
+/// The options only `grstapse` reads.
+pub struct GrstapseArgs {
+    /// `--traits`.
+    pub traits: Option<Vec<String>>,
+    /// `--root`.
+    pub root: Option<PathBuf>,
+}
+
+pub fn import(
+    format: ImportFormat,
+    file: &Path,
+    output: Option<&Path>,
+    args: &GrstapseArgs,
+) -> ExitCode {
+    if matches!(format, ImportFormat::Mrta) && (args.traits.is_some() || args.root.is_some()) {
+        return usage("--traits and --root are read only by `itags import grstapse`");
+    }
     let text = match std::fs::read_to_string(file) {
         Ok(t) => t,
         Err(e) => return fail(format!("cannot read {}: {e}", file.display())),
@@ -24,19 +43,30 @@ pub fn import(format: ImportFormat, file: &Path, output: Option<&Path>) -> ExitC
     let name = file
         .file_stem()
         .map_or("imported".into(), |s| s.to_string_lossy().to_string());
-    let imported: Imported = match format {
-        ImportFormat::Mrta => match mrta::import(&text, &name) {
-            Ok(i) => i,
-            Err(e) => return fail(format!("{}: {e}", file.display())),
-        },
+    // The folder the problem is written to (map paths are relative to it).
+    let out_dir = output.map(folder);
+    let result = match format {
+        ImportFormat::Mrta => mrta::import(&text, &name),
+        ImportFormat::Grstapse => {
+            let options = grstapse::Options {
+                traits: args.traits.clone(),
+                folder: folder(file),
+                root: args.root.clone(),
+                out_dir: out_dir.clone(),
+            };
+            grstapse::import(&text, &name, &options)
+        }
+    };
+    let imported: Imported = match result {
+        Ok(i) => i,
+        Err(e) => return fail(format!("{}: {e}", file.display())),
     };
     for w in &imported.warnings {
         say!("{}: warning: {w}", file.display());
     }
     // What is written must load: validation names anything the source
     // holds that a problem cannot (a task no robot can do, say).
-    let base = output.and_then(Path::parent);
-    if let Err(report) = Problem::from_file(&imported.file, base) {
+    if let Err(report) = Problem::from_file(&imported.file, out_dir.as_deref()) {
         say_raw!("{}", report.render(Some(&file.display().to_string())));
         return ExitCode::from(EXIT_INVALID);
     }
@@ -47,4 +77,12 @@ pub fn import(format: ImportFormat, file: &Path, output: Option<&Path>) -> ExitC
         say!("wrote {}", out.display());
     }
     ExitCode::from(EXIT_OK)
+}
+
+/// The folder `file` is in (`.` for a bare file name).
+fn folder(file: &Path) -> PathBuf {
+    match file.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    }
 }

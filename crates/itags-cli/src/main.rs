@@ -233,7 +233,8 @@ enum Command {
     },
     /// Read a problem written for another tool into an itags-problem/1
     /// file: `mrta`, the multi-robot task allocation benchmark form (see
-    /// docs/domains.md). Exit status 0 when the problem is valid.
+    /// docs/domains.md), or `grstapse`, grstapse's ITAGS problem inputs
+    /// (see docs/maps.md). Exit status 0 when the problem is valid.
     Import {
         /// The source format.
         #[arg(value_enum)]
@@ -243,6 +244,14 @@ enum Command {
         /// Write the problem here instead of standard output.
         #[arg(short, long)]
         output: Option<PathBuf>,
+        /// grstapse: the trait names, one per entry of the trait vectors
+        /// (default trait-0, trait-1, ...).
+        #[arg(long, value_delimiter = ',')]
+        traits: Option<Vec<String>>,
+        /// grstapse: the folder map paths (`yaml_filepath`) are relative to
+        /// (default: the file's folder, then each of its parents).
+        #[arg(long)]
+        root: Option<PathBuf>,
     },
     /// Check a solution against its problem, with code of its own: every
     /// rule of a schedule, the paths against the map, traits, the makespan.
@@ -497,7 +506,14 @@ fn main() -> ExitCode {
             format,
             file,
             output,
-        } => import::import(format, &file, output.as_deref()),
+            traits,
+            root,
+        } => import::import(
+            format,
+            &file,
+            output.as_deref(),
+            &import::GrstapseArgs { traits, root },
+        ),
         Command::Solve(args) => solve::solve(&args),
     }
 }
