@@ -480,3 +480,42 @@ fn under_map_servers_convention_the_same_files_mean_another_map() {
     map.convention = None;
     assert!(Problem::from_file(&imported.file, Some(&problems())).is_err());
 }
+
+#[test]
+fn the_grstapse_convention_reads_only_what_grstapse_reads() {
+    use itags::problem::ros::{load_as, CellState, MapConvention};
+    let dir = std::env::temp_dir().join(format!("itags-grstapse-yaml-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    // No negate or thresholds, and an origin of two numbers: enough for
+    // grstapse, not for map_server.
+    std::fs::write(
+        dir.join("m.yaml"),
+        "image: m.pgm\nresolution: 1.0\norigin: [10.0, 20.0]\n",
+    )
+    .unwrap();
+    // 3 x 2: top row of the file 0 126 127, bottom 255 128 200.
+    std::fs::write(dir.join("m.pgm"), "P2\n3 2\n255\n0 126 127\n255 128 200\n").unwrap();
+    let g = load_as(&dir.join("m.yaml"), MapConvention::Grstapse).unwrap();
+    assert_eq!(g.origin, Point::new(10.0, 20.0));
+    // Row 0 of the grid (the bottom, y in [20, 21)) is the file's first.
+    let states: Vec<CellState> = (0..2)
+        .flat_map(|row| (0..3).map(move |col| (col, row)))
+        .map(|(col, row)| g.state(col, row))
+        .collect();
+    use CellState::{Free, Occupied};
+    assert_eq!(states, [Occupied, Occupied, Free, Free, Free, Free]);
+    assert_eq!(g.cell_at(Point::new(11.5, 20.5)), Some((1, 0)));
+    let e = load_as(&dir.join("m.yaml"), MapConvention::MapServer).unwrap_err();
+    assert!(
+        e.to_string().contains("origin") || e.to_string().contains("negate"),
+        "{e}"
+    );
+    // grstapse reads PGM only, one byte per sample.
+    std::fs::write(dir.join("m.pgm"), b"P5\n1 1\n65535\n\x00\x01").unwrap();
+    let e = load_as(&dir.join("m.yaml"), MapConvention::Grstapse).unwrap_err();
+    assert!(e.to_string().contains("one byte per sample"), "{e}");
+    std::fs::write(dir.join("m.pgm"), b"\x89PNG\r\n\x1a\nrest").unwrap();
+    let e = load_as(&dir.join("m.yaml"), MapConvention::Grstapse).unwrap_err();
+    assert!(e.to_string().contains("PGM images only"), "{e}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
