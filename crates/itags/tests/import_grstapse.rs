@@ -245,6 +245,10 @@ fn a_missing_map_names_every_path_tried() {
     }
 }
 
+/// An edit of a source, the entry its error must name, and words the
+/// message must contain.
+type Case = (Box<dyn FnOnce(&mut Value)>, &'static str, &'static str);
+
 /// The error of importing `wall.json` changed by `edit`.
 fn broken(edit: impl FnOnce(&mut Value)) -> ImportError {
     let mut doc = source("wall.json");
@@ -254,7 +258,7 @@ fn broken(edit: impl FnOnce(&mut Value)) -> ImportError {
 
 #[test]
 fn each_malformed_field_is_named() {
-    let cases: Vec<(Box<dyn FnOnce(&mut Value)>, &str, &str)> = vec![
+    let cases: Vec<Case> = vec![
         (
             Box::new(|d| d["species"][1]["traits"] = json!([1, 2])),
             "species[1].traits",
