@@ -20,14 +20,14 @@ import itags
 warnings.simplefilter("ignore", itags.ProblemWarning)
 TRIALS = int(sys.argv[1]) if len(sys.argv) > 1 else 10
 problem = itags.generate("icra2021", seed=4, robots=12, tasks=40)[0]
-big = itags.generate("icra2021", seed=5, robots=30, tasks=120)[0]
+big = itags.generate("icra2021", seed=5, robots=80, tasks=300)[0]
 RUNS = {
     "itags (improving)": (problem, dict(improve=600)),
     "itags": (big, dict()),
     "sequential": (big, dict(algorithm="sequential")),
     "exact": (problem, dict(algorithm="exact")),
-    "cfla": (big, dict(algorithm="cfla", step=0.01)),
-    "ccf": (big, dict(algorithm="ccf", step=0.01)),
+    "cfla": (big, dict(algorithm="cfla")),
+    "cfla2": (big, dict(algorithm="cfla2")),
 }
 
 for name, (p, keywords) in RUNS.items():
