@@ -46,3 +46,9 @@ def without_times(text: str) -> str:
     """A solution's text with its wall-clock measurements (the `seconds`
     stats) zeroed: the only part that differs from run to run."""
     return _SECONDS.sub(r"\1: 0", text)
+
+
+def pytest_configure(config):
+    # icra2021 problems warn about the paper's two unused traits every time;
+    # the tests that are about warnings catch them with pytest.warns.
+    config.addinivalue_line("filterwarnings", "ignore::itags.ProblemWarning")

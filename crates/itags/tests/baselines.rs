@@ -455,6 +455,39 @@ fn ccf_robots_get_stuck_on_tasks_they_cannot_do_alone() {
 }
 
 #[test]
+fn a_reason_names_the_first_unfinished_tasks_and_counts_the_rest() {
+    // two_heavy with 14 tasks: CCF's robots again wait at tasks they cannot
+    // do alone, and all 14 stay unfinished.
+    let tasks: Vec<_> = (0..14)
+        .map(|i| json!({"name": format!("t-{i}"), "requires": {"payload": 4}, "duration": 3, "from": [1 + i % 9, 0]}))
+        .collect();
+    let p = line_problem(
+        "fourteen-heavy",
+        json!([{"name": "half", "traits": {"payload": 2}, "speed": 1, "space": "ground"}]),
+        json!([
+            {"name": "h-1", "species": "half", "at": [0, 0]},
+            {"name": "h-2", "species": "half", "at": [10, 0]}
+        ]),
+        json!(tasks),
+        json!([]),
+        json!([]),
+    );
+    let r = solve(&p, Baseline::Ccf);
+    assert_eq!((r.status, r.stats.tasks_completed), (Status::Incomplete, 0));
+    let reason = r.reason.unwrap();
+    assert!(reason.starts_with("0 of 14 tasks completed"), "{reason}");
+    assert_eq!(
+        reason.matches("task \"t-").count(),
+        itags::baselines::UNFINISHED_LISTED,
+        "{reason}"
+    );
+    assert!(
+        reason.ends_with("; and 4 more unfinished tasks"),
+        "{reason}"
+    );
+}
+
+#[test]
 fn cfla_sends_both_robots_to_one_task_then_the_other() {
     // Step 0: size 1 meets neither task; size 2 {h-1, h-2}: for west they
     // arrive 1 and 9, [9, 12]; for east 9 and 1, [9, 12]. Each leaves the

@@ -465,19 +465,13 @@ fn conclude(problem: &Problem, motion: &Motion, sim: Sim, mut stats: BaselineSta
         Stop::Limit => (Status::Limit, format!("the time limit was reached at {at}")),
         Stop::Cancelled => (Status::Limit, format!("{CANCELLED} at {at}")),
     };
-    let why = if sim.why.is_empty() { "" } else { ": " };
+    let why = unfinished(&sim.why);
     let done = stats.tasks_completed;
     // A cancelled run's reason starts with "cancelled", whatever ended it.
     let reason = if sim.stop == Stop::Cancelled {
-        format!(
-            "{headline}; {done} of {n} tasks completed{why}{}",
-            sim.why.join("; ")
-        )
+        format!("{headline}; {done} of {n} tasks completed{why}")
     } else {
-        format!(
-            "{done} of {n} tasks completed; {headline}{why}{}",
-            sim.why.join("; ")
-        )
+        format!("{done} of {n} tasks completed; {headline}{why}")
     };
     BaselineRun {
         status,
@@ -489,6 +483,26 @@ fn conclude(problem: &Problem, motion: &Motion, sim: Sim, mut stats: BaselineSta
         trace,
     }
 }
+
+/// The unfinished tasks and why, for a reason: the first
+/// [`UNFINISHED_LISTED`], then how many more (a thousand on one line read as
+/// noise).
+fn unfinished(why: &[String]) -> String {
+    if why.is_empty() {
+        return String::new();
+    }
+    let listed = &why[..why.len().min(UNFINISHED_LISTED)];
+    let more = why.len() - listed.len();
+    let tail = if more > 0 {
+        format!("; and {more} more unfinished tasks")
+    } else {
+        String::new()
+    };
+    format!(": {}{tail}", listed.join("; "))
+}
+
+/// How many unfinished tasks a baseline's reason names.
+pub const UNFINISHED_LISTED: usize = 10;
 
 /// A run that ended before its algorithm began.
 fn unstarted(
