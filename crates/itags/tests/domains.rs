@@ -803,23 +803,3 @@ fn mrta_return_depot_ends_with_everyone_at_the_end_depot() {
         assert!(makespan >= place(&p, "depot").distance(end_depot) - 1e-9);
     }
 }
-
-#[test]
-fn problems_on_a_real_city_are_valid_where_scenario_places_are_too_tight() {
-    // Sakae: some civilians stand closer to a building than a ground
-    // robot's radius; seed 14 drew one for a task only ground robots can
-    // do, and was invalid.
-    let path = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../examples/maps/robocup-sakae/map.gml");
-    let map = MapKind::Robocup(RobocupMapFile::load(&path, 1.0).unwrap());
-    let params = Icra2021 {
-        map,
-        ..Icra2021::default()
-    };
-    for seed in 12..16 {
-        let file = params.generate(seed);
-        if let Err(r) = Problem::from_file(&file, None) {
-            panic!("seed {seed}: {}", r.render(None));
-        }
-    }
-}

@@ -322,6 +322,14 @@ pub struct Progress {
     pub incumbent: Option<f64>,
 }
 
+/// The first task that no allocation can satisfy, in words, or None: the
+/// check every search makes before it starts (the robots that can reach a
+/// task, on a planner that finds a path whenever there is one, must bring
+/// what it requires). Generators use it to leave out hopeless problems.
+pub fn unreachable(problem: &Problem, motion: &Motion) -> Option<String> {
+    reach::reachability(problem, motion, false)
+}
+
 /// Runs ITAGS (or ITAGS_S) on `problem`, calling `progress` about four
 /// times a second.
 pub fn search(

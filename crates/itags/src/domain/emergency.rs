@@ -169,7 +169,13 @@ const LARGE_FIRE: f64 = 0.4;
 
 impl Emergency {
     /// The problem for `seed`; the same seed always gives the same problem.
+    /// On a RoboCup map it can be solved (see [`super::redrawn`]).
     pub fn generate(&self, seed: u64) -> ProblemFile {
+        super::redrawn(&self.map, seed, |s| self.draw(s))
+    }
+
+    /// The problem drawn from `seed`, as it comes.
+    fn draw(&self, seed: u64) -> ProblemFile {
         let mut rng = Pcg64Mcg::seed_from_u64(seed);
         let (n_robots, target) = sizes(&mut rng, &self.robots, &self.tasks);
         let units = draw_units(&mut rng, target, &UNIT_SIZES, &[BUILDING, FIRE, RESCUE]);

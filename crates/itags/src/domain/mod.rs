@@ -71,6 +71,50 @@ pub enum Generator {
     Mrta(mrta::Mrta),
 }
 
+/// How many times a problem that cannot be solved is drawn again (see
+/// [`redrawn`]).
+pub const REDRAWS: u64 = 20;
+
+/// Mixed into the seed of a problem drawn again.
+const REDRAW_SALT: u64 = 0x9e37_79b9_7f4a_7c15;
+
+/// The problem for `seed` on `map`, made by `draw`. On a RoboCup map, whose
+/// road network may fall apart into pieces a ground robot cannot leave, a
+/// problem in which some task cannot be met by the robots that can reach it
+/// is drawn again from a seed derived from `seed` (keeping its name), up to
+/// [`REDRAWS`] times, so that what is generated can be solved. A problem
+/// that can be solved the first time is unchanged, and so is every problem
+/// on a generated map.
+pub(crate) fn redrawn(map: &MapKind, seed: u64, draw: impl Fn(u64) -> ProblemFile) -> ProblemFile {
+    let mut file = draw(seed);
+    if !matches!(map, MapKind::Robocup(_)) {
+        return file;
+    }
+    for k in 1..=REDRAWS {
+        if solvable(&file) {
+            break;
+        }
+        let name = std::mem::take(&mut file.name);
+        file = draw(seed ^ REDRAW_SALT.wrapping_mul(k));
+        file.name = name;
+    }
+    file
+}
+
+/// Whether every task of `file` can be met by the robots that can reach it
+/// (a file that does not load is left for the caller's validation to
+/// report).
+fn solvable(file: &ProblemFile) -> bool {
+    match crate::problem::Problem::from_file(file, None) {
+        Ok((problem, _)) => {
+            let motion =
+                crate::motion::Motion::new(&problem, crate::problem::PlannerKind::Visibility, 0);
+            crate::allocate::unreachable(&problem, &motion).is_none()
+        }
+        Err(_) => true,
+    }
+}
+
 /// The options of one domain, as the flags of `itags generate` and the
 /// keywords of `itags.generate` give them; `None` (and `false`) keep the
 /// domain's default.
