@@ -2,7 +2,6 @@
 
 use std::process::ExitCode;
 
-use itags::problem::PlannerKind;
 use itags::problem::Problem;
 use itags::render::Rasteriser;
 
@@ -75,22 +74,6 @@ pub fn write_output(text: &str, output: Option<&std::path::Path>) -> Result<(), 
             Ok(())
         }
     }
-}
-
-/// The planner and seed: flags, else the problem's solver options, else
-/// visibility and 0.
-pub fn motion_choice(
-    problem: &Problem,
-    planner: Option<PlannerKind>,
-    seed: Option<u64>,
-) -> (PlannerKind, u64) {
-    let defaults = problem.solver_options();
-    (
-        planner
-            .or(defaults.planner)
-            .unwrap_or(PlannerKind::Visibility),
-        seed.or(defaults.seed).unwrap_or(0),
-    )
 }
 
 /// A positive number of seconds, at most `ranges::SECONDS` (a clap value

@@ -43,7 +43,7 @@ pub fn path(
         (Ok(a), Ok(b)) => (a, b),
         (Err(e), _) | (_, Err(e)) => return usage(&e),
     };
-    let choice = motion_choice(&problem, planner, seed);
+    let choice = problem.solver_options().motion(planner, seed);
     let (found, out) = path_document(&problem, SpeciesId::from(sid), (a, b), choice);
     let code = if found { EXIT_OK } else { EXIT_INVALID };
     out_raw!("{}", to_pretty_json(&out));

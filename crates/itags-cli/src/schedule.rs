@@ -30,7 +30,7 @@ pub fn schedule(
         Err(AllocationError::Names(errors)) => return fail(errors.join("\n       ")),
         Err(e) => return fail(e.to_string()),
     };
-    let (kind, seed) = motion_choice(&problem, planner, seed);
+    let (kind, seed) = problem.solver_options().motion(planner, seed);
     let motion = Motion::new(&problem, kind, seed);
     let solution = allocation_solution(&problem, &motion, &alloc, kind, seed);
     let solved = solution.status == Status::Solved;

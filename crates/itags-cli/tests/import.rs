@@ -2,7 +2,7 @@
 
 mod common;
 
-use common::itags;
+use common::{itags, succeed};
 
 use std::path::PathBuf;
 
@@ -13,17 +13,12 @@ fn import_mrta_writes_a_problem_that_solves_to_the_published_optimum() {
     let source = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
         .join("../itags/tests/data/mrta-benchmark/problem_instance_1p_000001.json");
     let problem = dir.join("bench.json");
-    let out = itags()
-        .args(["import", "mrta"])
-        .arg(&source)
-        .arg("-o")
-        .arg(&problem)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    succeed(
+        itags()
+            .args(["import", "mrta"])
+            .arg(&source)
+            .arg("-o")
+            .arg(&problem),
     );
     let file: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&problem).unwrap()).unwrap();
@@ -113,36 +108,20 @@ fn import_grstapse_writes_a_problem_that_solves_and_verifies() {
         std::fs::canonicalize(grstapse_data().join("maps/wall.yaml")).unwrap()
     );
     let solution = dir.join("wall.solution.json");
-    let out = itags()
-        .arg("solve")
-        .arg(&problem)
-        .arg("-o")
-        .arg(&solution)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    succeed(itags().arg("solve").arg(&problem).arg("-o").arg(&solution));
     common::assert_verified(&problem, &solution);
 
     // --root says where the map paths start; a wrong one is named with
     // every path tried.
     let rooted = dir.join("rooted.json");
-    let out = itags()
-        .args(["import", "grstapse"])
-        .arg(&source)
-        .arg("--root")
-        .arg(grstapse_data())
-        .arg("-o")
-        .arg(&rooted)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    succeed(
+        itags()
+            .args(["import", "grstapse"])
+            .arg(&source)
+            .arg("--root")
+            .arg(grstapse_data())
+            .arg("-o")
+            .arg(&rooted),
     );
     let out = itags()
         .args(["import", "grstapse"])

@@ -194,7 +194,7 @@ fn schedule<'py>(
             e => e.to_string(),
         })
     })?;
-    let (kind, seed) = motion_choice(&problem, planner, seed);
+    let (kind, seed) = problem.solver_options().motion(planner, seed);
     let text = run::detached(
         py,
         || {},
@@ -204,22 +204,6 @@ fn schedule<'py>(
         },
     )?;
     from_json(py, &text)
-}
-
-/// The planner and seed: those given, else the problem's, else visibility
-/// and 0 (as the command line chooses).
-fn motion_choice(
-    problem: &itags::Problem,
-    planner: Option<PlannerKind>,
-    seed: Option<u64>,
-) -> (PlannerKind, u64) {
-    let defaults = problem.solver_options();
-    (
-        planner
-            .or(defaults.planner)
-            .unwrap_or(PlannerKind::Visibility),
-        seed.or(defaults.seed).unwrap_or(0),
-    )
 }
 
 /// Plans one path for a species between two points, each an `(x, y)` pair
@@ -246,8 +230,7 @@ fn path<'py>(
         )));
     };
     let ends = (point(&problem, start)?, point(&problem, goal)?);
-    let choice = motion_choice(
-        &problem,
+    let choice = problem.solver_options().motion(
         named::<PlannerKind>(planner, "planner")?,
         whole(seed, "seed", 0)?,
     );

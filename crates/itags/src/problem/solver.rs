@@ -147,6 +147,16 @@ pub struct SolverDefaults {
 }
 
 impl SolverDefaults {
+    /// The planner and seed of a motion query or a schedule: those given,
+    /// else these, else the visibility planner and seed 0 (`itags path`,
+    /// `itags schedule` and their Python twins).
+    pub fn motion(&self, planner: Option<PlannerKind>, seed: Option<u64>) -> (PlannerKind, u64) {
+        (
+            planner.or(self.planner).unwrap_or(PlannerKind::Visibility),
+            seed.or(self.seed).unwrap_or(0),
+        )
+    }
+
     /// The typed form of a validated `solver` object: validation parsed its
     /// names with these same types, so they parse here.
     pub(crate) fn from_spec(spec: &super::file::SolverSpec) -> SolverDefaults {
