@@ -51,12 +51,19 @@ pyo3::create_exception!(
 /// "4GiB"; default 2GiB), `evaluate` ("all" or a number of children),
 /// `step` (seconds per step of the baselines), `seed`.
 ///
+/// `progress`, a callable, is called about four times a second while the
+/// search runs (ITAGS, ITAGS_S and exact; the baselines report nothing)
+/// with a dict: `seconds`, `expanded`, `generated`, `open`, `best_apr`, and
+/// `incumbent` (the best makespan so far while improving, else None). An
+/// exception it raises stops the solve and is raised by `solve`.
+///
 /// Raises ValidationError for a problem validation rejects, OSError for a
 /// file that cannot be read, ValueError for an option out of range, and
 /// KeyboardInterrupt when Ctrl-C stops the solve.
 #[pyfunction]
 #[pyo3(signature = (problem, *, algorithm=None, alpha=None, planner=None, time_limit=None,
-    node_limit=None, memory_limit=None, evaluate=None, improve=None, step=None, seed=None))]
+    node_limit=None, memory_limit=None, evaluate=None, improve=None, step=None, seed=None,
+    progress=None))]
 #[allow(clippy::too_many_arguments)]
 fn solve<'py>(
     py: Python<'py>,
@@ -71,6 +78,7 @@ fn solve<'py>(
     improve: Option<f64>,
     step: Option<f64>,
     seed: Option<&Bound<'py, PyAny>>,
+    progress: Option<Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let choices = Choices {
         algorithm: named::<Algorithm>(algorithm, "algorithm")?,
@@ -90,12 +98,48 @@ fn solve<'py>(
         .map_err(PyValueError::new_err)?;
     let cancel = Cancel::new();
     options.cancel = Some(cancel.clone());
+    let callback = progress.map(Bound::unbind);
+    let failed = std::sync::Mutex::new(None);
     let text = run::detached(
         py,
         || cancel.cancel(),
-        || to_pretty_json(&Solver::new(&problem, options).solve().solution),
+        || {
+            let solver = Solver::new(&problem, options);
+            let outcome = solver.solve_with(|p| {
+                let Some(callback) = &callback else {
+                    return;
+                };
+                // Once it has raised, it is not called again.
+                if failed.lock().map_or(true, |f| f.is_some()) {
+                    return;
+                }
+                if let Err(e) = Python::attach(|py| callback.call1(py, (progress_dict(py, p)?,))) {
+                    cancel.cancel();
+                    failed
+                        .lock()
+                        .unwrap_or_else(|e| e.into_inner())
+                        .get_or_insert(e);
+                }
+            });
+            to_pretty_json(&outcome.solution)
+        },
     )?;
+    if let Some(e) = failed.into_inner().unwrap_or_else(|e| e.into_inner()) {
+        return Err(e);
+    }
     from_json(py, &text)
+}
+
+/// A search's progress report as a dict.
+fn progress_dict<'py>(py: Python<'py>, p: &itags::solve::Progress) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("seconds", p.seconds)?;
+    d.set_item("expanded", p.expanded)?;
+    d.set_item("generated", p.generated)?;
+    d.set_item("open", p.open)?;
+    d.set_item("best_apr", p.best_apr)?;
+    d.set_item("incumbent", p.incumbent)?;
+    Ok(d)
 }
 
 /// `memory_limit`: a number of bytes, or text such as "4GiB" or "500MB".

@@ -77,3 +77,34 @@ def test_many_solves_in_parallel_threads_agree_with_one():
     for t in threads:
         t.join()
     assert results == alone
+
+
+def test_progress_reports_the_search_as_it_goes():
+    problem = long_problem()
+    reports = []
+    solution = itags.solve(problem, time_limit=600, improve=1.5, progress=reports.append)
+    assert solution["status"] == "solved"
+    assert len(reports) >= 3, reports
+    assert set(reports[0]) == {"seconds", "expanded", "generated", "open", "best_apr", "incumbent"}
+    seconds = [r["seconds"] for r in reports]
+    assert seconds == sorted(seconds)
+    # While improving, the incumbent is the best makespan so far: it never
+    # rises, and the answer is at most the last one reported.
+    incumbents = [r["incumbent"] for r in reports if r["incumbent"] is not None]
+    assert incumbents and incumbents == sorted(incumbents, reverse=True)
+    assert solution["makespan"] <= incumbents[-1] + 1e-9
+
+
+def test_an_exception_in_progress_stops_the_solve_and_is_raised():
+    problem = long_problem()
+    calls = []
+
+    def stop(report):
+        calls.append(report)
+        raise RuntimeError("enough")
+
+    started = time.monotonic()
+    with pytest.raises(RuntimeError, match="enough"):
+        itags.solve(problem, **LONG, progress=stop)
+    assert len(calls) == 1
+    assert time.monotonic() - started < 60

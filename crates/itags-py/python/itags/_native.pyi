@@ -1,7 +1,7 @@
 """Type stubs of the extension module behind ``itags``."""
 
 import os
-from typing import Any, Dict, List, Literal, Optional, Sequence, Tuple, Union
+from typing import Any, Callable, Dict, List, Literal, Optional, Sequence, Tuple, Union
 
 Document = Dict[str, Any]
 """A JSON document as Python data (what ``json.load`` gives)."""
@@ -39,6 +39,7 @@ def solve(
     improve: Optional[float] = None,
     step: Optional[float] = None,
     seed: Optional[int] = None,
+    progress: Optional[Callable[[Dict[str, Any]], None]] = None,
 ) -> Document: ...
 def validate(problem: Source) -> List[Document]: ...
 def verify(problem: Source, solution: Source) -> List[Document]: ...
