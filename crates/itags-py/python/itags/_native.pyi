@@ -3,17 +3,19 @@
 import os
 from typing import Any, Callable, Dict, List, Literal, Optional, Sequence, Tuple, Union
 
-Document = Dict[str, Any]
+_Document = Dict[str, Any]
 """A JSON document as Python data (what ``json.load`` gives)."""
 
-Source = Union[Document, str, "os.PathLike[str]"]
+_Source = Union[_Document, str, "os.PathLike[str]"]
 """A document, its JSON text, or the path of its file."""
 
-Point = Union[Tuple[float, float], Sequence[float], str]
+_Point = Union[Tuple[float, float], Sequence[float], str]
 """``(x, y)`` in metres, or the name of one of the problem's places."""
 
-Algorithm = Literal["itags", "sequential", "exact", "cfla", "cfla2", "ccf"]
-Planner = Literal["visibility", "lazy-prm", "straight"]
+_Algorithm = Literal["itags", "sequential", "exact", "cfla", "cfla2", "ccf"]
+_Planner = Literal["visibility", "lazy-prm", "straight"]
+
+__all__ = ["ProblemWarning", "ValidationError", "__version__", "generate", "path", "read_results", "render", "schedule", "solve", "to_json", "validate", "verify"]
 
 __version__: str
 
@@ -23,15 +25,15 @@ class ProblemWarning(UserWarning):
 class ValidationError(ValueError):
     """A problem that validation rejects."""
 
-    diagnostics: List[Document]
+    diagnostics: List[_Document]
     """The findings, as ``validate`` returns them."""
 
 def solve(
-    problem: Source,
+    problem: _Source,
     *,
-    algorithm: Optional[Algorithm] = None,
+    algorithm: Optional[_Algorithm] = None,
     alpha: Optional[float] = None,
-    planner: Optional[Planner] = None,
+    planner: Optional[_Planner] = None,
     time_limit: Optional[float] = None,
     node_limit: Optional[int] = None,
     memory_limit: Optional[Union[int, str]] = None,
@@ -40,25 +42,25 @@ def solve(
     step: Optional[float] = None,
     seed: Optional[int] = None,
     progress: Optional[Callable[[Dict[str, Any]], None]] = None,
-) -> Document: ...
-def validate(problem: Source) -> List[Document]: ...
-def verify(problem: Source, solution: Source) -> List[Document]: ...
+) -> _Document: ...
+def validate(problem: _Source) -> List[_Document]: ...
+def verify(problem: _Source, solution: _Source) -> List[_Document]: ...
 def schedule(
-    problem: Source,
+    problem: _Source,
     allocation: Union[Dict[str, List[str]], str, "os.PathLike[str]"],
     *,
-    planner: Optional[Planner] = None,
+    planner: Optional[_Planner] = None,
     seed: Optional[int] = None,
-) -> Document: ...
+) -> _Document: ...
 def path(
-    problem: Source,
+    problem: _Source,
     species: str,
-    start: Point,
-    goal: Point,
+    start: _Point,
+    goal: _Point,
     *,
-    planner: Optional[Planner] = None,
+    planner: Optional[_Planner] = None,
     seed: Optional[int] = None,
-) -> Document: ...
+) -> _Document: ...
 def generate(
     domain: Literal["icra2021", "emergency", "mrta"],
     count: int = 1,
@@ -72,14 +74,14 @@ def generate(
     skills: Optional[int] = None,
     precedence: Optional[int] = None,
     return_depot: bool = False,
-) -> List[Document]: ...
+) -> List[_Document]: ...
 def render(
-    problem: Source,
-    solution: Optional[Source] = None,
+    problem: _Source,
+    solution: Optional[_Source] = None,
     *,
     path: Optional[Union[str, "os.PathLike[str]"]] = None,
     scale: float = 1.0,
     force: bool = False,
 ) -> Optional[str]: ...
-def read_results(path: Union[str, "os.PathLike[str]"]) -> List[Document]: ...
+def read_results(path: Union[str, "os.PathLike[str]"]) -> List[_Document]: ...
 def to_json(document: Any) -> str: ...
