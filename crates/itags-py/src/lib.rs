@@ -304,23 +304,23 @@ fn point(problem: &itags::Problem, value: &Bound<'_, PyAny>) -> PyResult<Point> 
     }
 }
 
-/// Generates `count` problems of a domain ("icra2021", "emergency",
-/// "mrta") from seeds `seed`, `seed + 1`, ...: a list of `itags-problem/1`
-/// dicts, as `itags generate` writes them. `robots` and `tasks` are a
+/// Generates `count` (default 1) problems of a domain ("icra2021",
+/// "emergency", "mrta") from seeds `seed` (default 0), `seed + 1`, ...: a
+/// list of `itags-problem/1` dicts, as `itags generate` writes them. `robots` and `tasks` are a
 /// number or a `(low, high)` range; `map` is "blocks", "city" or the path
 /// of a RoboCup map (`.gml`), `scale` the RoboCup map's metres per unit.
 /// icra2021 takes `roof_survivors` (the share of survivors on roofs, where
 /// only aerial robots reach them); mrta takes `skills`, `precedence` (the
 /// number of random precedence pairs) and `return_depot`.
 #[pyfunction]
-#[pyo3(signature = (domain, count=1, seed=0, *, robots=None, tasks=None, map=None, scale=None,
+#[pyo3(signature = (domain, count=None, seed=None, *, robots=None, tasks=None, map=None, scale=None,
     roof_survivors=None, skills=None, precedence=None, return_depot=false))]
 #[allow(clippy::too_many_arguments)]
 fn generate<'py>(
     py: Python<'py>,
     domain: &str,
-    count: u64,
-    seed: u64,
+    count: Option<&Bound<'py, PyAny>>,
+    seed: Option<&Bound<'py, PyAny>>,
     robots: Option<&Bound<'py, PyAny>>,
     tasks: Option<&Bound<'py, PyAny>>,
     map: Option<PathBuf>,
@@ -346,6 +346,8 @@ fn generate<'py>(
         .with_options(&options, str::to_string)
         .map_err(PyValueError::new_err)?;
     generator.check().map_err(PyValueError::new_err)?;
+    let count = whole(count, "count", 1)?.unwrap_or(1);
+    let seed = whole(seed, "seed", 0)?.unwrap_or(0);
     let end = seed.checked_add(count).ok_or_else(|| {
         PyValueError::new_err(format!("seed {seed} + count {count} is past the last seed"))
     })?;

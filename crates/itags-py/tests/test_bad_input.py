@@ -116,3 +116,9 @@ def test_arguments_of_the_wrong_type_raise_type_or_value_errors():
         itags.generate("icra2021", robots=(5, 2))
     with pytest.raises(ValueError, match='unknown domain "farm"'):
         itags.generate("farm")
+    with pytest.raises(ValueError, match="count: 0 is not a whole number of at least 1"):
+        itags.generate("mrta", count=0)
+    with pytest.raises(ValueError, match="seed: -3 is not a whole number of at least 0"):
+        itags.generate("mrta", seed=-3)
+    with pytest.raises(ValueError, match="past the last seed"):
+        itags.generate("mrta", count=2, seed=2**64 - 1)

@@ -63,8 +63,8 @@ def path(
 ) -> _Document: ...
 def generate(
     domain: Literal["icra2021", "emergency", "mrta"],
-    count: int = 1,
-    seed: int = 0,
+    count: Optional[int] = None,
+    seed: Optional[int] = None,
     *,
     robots: Optional[Union[int, Tuple[int, int]]] = None,
     tasks: Optional[Union[int, Tuple[int, int]]] = None,
