@@ -64,8 +64,14 @@ pub fn load(path: &std::path::Path) -> Option<Problem> {
     }
 }
 
+/// Whether an output path names standard output (`-o -`).
+pub fn is_stdout(path: &std::path::Path) -> bool {
+    path == std::path::Path::new("-")
+}
+
+/// Writes `text` to `output`, or to standard output when it is None or `-`.
 pub fn write_output(text: &str, output: Option<&std::path::Path>) -> Result<(), String> {
-    match output {
+    match output.filter(|p| !is_stdout(p)) {
         Some(path) => {
             std::fs::write(path, text).map_err(|e| format!("cannot write {}: {e}", path.display()))
         }

@@ -73,7 +73,7 @@ pub fn import(
     if let Err(e) = write_output(&to_pretty_json(&imported.file), output) {
         return fail(e);
     }
-    if let Some(out) = output {
+    if let Some(out) = output.filter(|o| !is_stdout(o)) {
         say!("wrote {}", out.display());
     }
     ExitCode::from(EXIT_OK)

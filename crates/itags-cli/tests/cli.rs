@@ -968,3 +968,41 @@ fn generate_emergency_and_the_baselines_suite_end_to_end() {
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn a_dash_for_the_output_file_is_standard_output() {
+    let dir = std::env::temp_dir().join(format!("itags-dash-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let run = |args: &[&str]| itags().args(args).current_dir(&dir).output().unwrap();
+    let tiny = examples().join("tiny.json");
+    let tiny = tiny.to_str().unwrap();
+    let dashed = run(&["solve", tiny, "-o", "-"]);
+    let plain = run(&["solve", tiny]);
+    assert!(dashed.status.success());
+    let text = String::from_utf8(dashed.stdout).unwrap();
+    assert!(
+        text.starts_with("{\n  \"format\": \"itags-solution/1\""),
+        "{text}"
+    );
+    // The same document as without -o, but for the measured times.
+    let strip = |t: &str| {
+        t.lines()
+            .filter(|l| !l.contains("seconds\""))
+            .collect::<Vec<_>>()
+            .join("\n")
+    };
+    assert_eq!(
+        strip(&text),
+        strip(&String::from_utf8(plain.stdout).unwrap())
+    );
+    let generated = run(&["generate", "mrta", "-o", "-"]);
+    assert!(generated.status.success());
+    assert!(String::from_utf8(generated.stdout)
+        .unwrap()
+        .contains("\"name\": \"mrta-0\""));
+    assert!(!String::from_utf8(generated.stderr)
+        .unwrap()
+        .contains("wrote"));
+    assert!(!dir.join("-").exists(), "no file named -");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
