@@ -165,7 +165,8 @@ fn an_import_up_or_sideways_is_a_violation() {
     assert_eq!(violations("newcomer", "").len(), 1);
 }
 
-/// Longest a library source file may be, in lines.
+/// Longest a source file may be, in lines (the library's, the other
+/// crates', tests and benches alike).
 const MAX_FILE_LINES: usize = 800;
 /// Longest a function may be, in lines, unless a `// Long:` comment above
 /// it says why.
@@ -249,6 +250,37 @@ fn files_and_functions_are_short_enough_to_read() {
         }
     }
     assert!(errors.is_empty(), "{}", errors.join("\n"));
+}
+
+#[test]
+fn test_files_are_short_enough_to_read() {
+    // Every crate's tests, and the sources of the other crates.
+    let crates = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let mut files = Vec::new();
+    for entry in std::fs::read_dir(&crates).unwrap() {
+        let dir = entry.unwrap().path();
+        for sub in ["tests", "benches", "src"] {
+            let d = dir.join(sub);
+            if d.is_dir() && !(sub == "src" && d == src()) {
+                sources(&d, &mut files);
+            }
+        }
+    }
+    files.sort();
+    assert!(files.len() > 40, "found only {} files", files.len());
+    let long: Vec<String> = files
+        .iter()
+        .filter_map(|f| {
+            let n = std::fs::read_to_string(f).unwrap().lines().count();
+            (n > MAX_FILE_LINES).then(|| {
+                format!(
+                    "{}: {n} lines; split it along its seams (at most {MAX_FILE_LINES})",
+                    f.display()
+                )
+            })
+        })
+        .collect();
+    assert!(long.is_empty(), "{}", long.join("\n"));
 }
 
 #[test]

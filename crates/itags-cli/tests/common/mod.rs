@@ -51,3 +51,27 @@ pub fn assert_verified(problem: &Path, solution: &Path) {
         String::from_utf8_lossy(&out.stdout)
     );
 }
+
+/// The repository's examples folder.
+#[allow(dead_code)] // each test file uses what it needs
+pub fn examples() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../examples")
+}
+
+/// The records of a results file (JSON lines).
+#[allow(dead_code)] // each test file uses what it needs
+pub fn read_records(path: &std::path::Path) -> Vec<serde_json::Value> {
+    std::fs::read_to_string(path)
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect()
+}
+
+/// Writes `solution` (what `solve` printed) to `file` and asserts that
+/// `itags verify` accepts it for `problem`.
+#[allow(dead_code)] // each test file uses what it needs
+pub fn assert_verifies(problem: &std::path::Path, solution: &[u8], file: &std::path::Path) {
+    std::fs::write(file, solution).unwrap();
+    assert_verified(problem, file);
+}

@@ -1,7 +1,9 @@
 //! What several test files share.
 
+pub mod generated;
 pub mod mutate;
 pub mod outcome;
+pub mod verify;
 
 use std::path::PathBuf;
 
