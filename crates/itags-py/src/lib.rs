@@ -313,7 +313,7 @@ fn point(problem: &itags::Problem, value: &Bound<'_, PyAny>) -> PyResult<Point> 
 /// only aerial robots reach them); mrta takes `skills`, `precedence` (the
 /// number of random precedence pairs) and `return_depot`.
 #[pyfunction]
-#[pyo3(signature = (domain, count=None, seed=None, *, robots=None, tasks=None, map=None, scale=None,
+#[pyo3(signature = (domain, count=None, seed=None, robots=None, tasks=None, map=None, *, scale=None,
     roof_survivors=None, skills=None, precedence=None, return_depot=false))]
 #[allow(clippy::too_many_arguments)]
 fn generate<'py>(
@@ -408,7 +408,7 @@ fn range(
 /// returns None. A solution that claims to be solved but fails
 /// verification is refused (a ValueError) unless `force`.
 #[pyfunction]
-#[pyo3(signature = (problem, solution=None, *, path=None, scale=1.0, force=false))]
+#[pyo3(signature = (problem, solution=None, path=None, scale=1.0, *, force=false))]
 fn render<'py>(
     py: Python<'py>,
     problem: &Bound<'py, PyAny>,

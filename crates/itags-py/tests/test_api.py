@@ -306,3 +306,14 @@ def test_the_quickstart_example_runs(tmp_path):
         assert "matplotlib is not installed" in done.stdout
     else:
         assert (tmp_path / "quickstart-gantt.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def test_the_signatures_the_issue_names_take_positional_arguments(tmp_path):
+    # generate(domain, count=1, seed=0, robots=None, tasks=None, map=None)
+    assert itags.generate("mrta", 2, 5, 3, 6) == itags.generate(
+        "mrta", count=2, seed=5, robots=3, tasks=6
+    )
+    # render(problem, solution=None, path=..., scale=...)
+    small = EXAMPLES / "small.json"
+    assert itags.render(small, None, tmp_path / "p.svg", 2.0) is None
+    assert (tmp_path / "p.svg").read_text() == itags.render(small)

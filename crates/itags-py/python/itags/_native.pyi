@@ -65,10 +65,10 @@ def generate(
     domain: Literal["icra2021", "emergency", "mrta"],
     count: Optional[int] = None,
     seed: Optional[int] = None,
-    *,
     robots: Optional[Union[int, Tuple[int, int]]] = None,
     tasks: Optional[Union[int, Tuple[int, int]]] = None,
     map: Optional[Union[str, "os.PathLike[str]"]] = None,
+    *,
     scale: Optional[float] = None,
     roof_survivors: Optional[float] = None,
     skills: Optional[int] = None,
@@ -78,9 +78,9 @@ def generate(
 def render(
     problem: _Source,
     solution: Optional[_Source] = None,
-    *,
     path: Optional[Union[str, "os.PathLike[str]"]] = None,
     scale: float = 1.0,
+    *,
     force: bool = False,
 ) -> Optional[str]: ...
 def read_results(path: Union[str, "os.PathLike[str]"]) -> List[_Document]: ...
