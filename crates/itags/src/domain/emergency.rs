@@ -169,7 +169,9 @@ const LARGE_FIRE: f64 = 0.4;
 
 impl Emergency {
     /// The problem for `seed`; the same seed always gives the same problem.
-    /// On a RoboCup map it can be solved (see [`super::redrawn`]).
+    /// On a RoboCup map it can be solved: a problem some task of which the
+    /// robots that can reach it cannot meet is drawn again (see
+    /// [`REDRAWS`](super::REDRAWS)).
     pub fn generate(&self, seed: u64) -> ProblemFile {
         super::redrawn(&self.map, seed, |s| self.draw(s))
     }

@@ -71,8 +71,9 @@ pub enum Generator {
     Mrta(mrta::Mrta),
 }
 
-/// How many times a problem that cannot be solved is drawn again (see
-/// [`redrawn`]).
+/// How many times a generated problem on a RoboCup map is drawn again when
+/// some task of it cannot be met by the robots that can reach it (see
+/// [`allocate::unreachable`](crate::allocate::unreachable)).
 pub const REDRAWS: u64 = 20;
 
 /// Mixed into the seed of a problem drawn again.

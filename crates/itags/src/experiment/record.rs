@@ -139,7 +139,7 @@ pub enum Prior {
 }
 
 /// What `recorded`, the results file's record of a run (if any), says of
-/// running it with `options` (see [`solve_options`]).
+/// running it with `options` (see [`solve_options`](super::solve_options)).
 pub fn prior(recorded: Option<&Record>, options: &SolveOptions) -> Prior {
     let now = RunOptions::of(options);
     let Some(r) = recorded else {

@@ -163,8 +163,8 @@ impl Corner {
     }
 
     /// The distance to `q` when the line through the corner and `q` is
-    /// tangent at the corner, allowing for the node's own slack
-    /// ([`NODE_SLACK`]); None when it cuts into the blocked space.
+    /// tangent at the corner, allowing for the node's own slack (1e-6 m over
+    /// the distance); None when it cuts into the blocked space.
     pub fn tangent_to(&self, q: Point) -> Option<f64> {
         let theta = (q.y - self.at.y).atan2(q.x - self.at.x);
         let d = self.at.distance(q);

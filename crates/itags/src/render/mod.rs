@@ -28,7 +28,7 @@ mod text;
 mod ticks;
 pub use palette::PALETTE;
 #[cfg(feature = "png")]
-pub use png::{png, Png, PngError, Rasteriser};
+pub use png::{png, Png, PngError, Rasteriser, MAX_PIXELS};
 
 use crate::geometry::{Point, Rect};
 use crate::problem::{Map, PolygonMap, Problem};
