@@ -509,3 +509,24 @@ fn generate_emergency_and_the_baselines_suite_end_to_end() {
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn experiment_defaults_are_the_librarys() {
+    // Python's itags.run takes RunLimits::default(); the flags must agree.
+    let help = itags().args(["experiment", "--help"]).output().unwrap();
+    let help = String::from_utf8(help.stdout).unwrap();
+    let d = itags::experiment::RunLimits::default();
+    let default_of = |flag: &str| {
+        let at = help
+            .find(flag)
+            .unwrap_or_else(|| panic!("{flag} in --help"));
+        let rest = &help[at..];
+        let start = rest.find("[default: ").unwrap() + "[default: ".len();
+        rest[start..start + rest[start..].find(']').unwrap()].to_string()
+    };
+    assert_eq!(default_of("--time-limit"), d.time.as_secs().to_string());
+    assert_eq!(default_of("--open-limit"), d.open.to_string());
+    let memory = itags::solve::parse_bytes(&default_of("--memory-limit")).unwrap();
+    assert_eq!(Some(memory), d.memory);
+    assert_eq!(d.improve, None);
+}

@@ -462,6 +462,74 @@ fn render<'py>(
     Ok(None)
 }
 
+/// Runs one configuration on a problem as `itags experiment` does, and
+/// returns its record: the dict that is a line of a results file, so that
+/// `pandas.DataFrame([itags.run(p, c) for p in problems for c in configs])`
+/// is the table `read_results` gives for the same runs. `config` is
+/// "itags:ALPHA", "sequential", "exact", "cfla", "cfla2" or "ccf"; the
+/// limits default to those of `itags experiment` (60 s, 2 million open
+/// nodes, 2GiB); `name` names the problem in the record (default: the
+/// file's name without `.json`, or the problem's own name).
+#[pyfunction]
+#[pyo3(name = "run", signature = (problem, config="itags:0.5", *, time_limit=None, open_limit=None,
+    memory_limit=None, improve=None, seed=None, name=None))]
+#[allow(clippy::too_many_arguments)]
+fn run_config<'py>(
+    py: Python<'py>,
+    problem: &Bound<'py, PyAny>,
+    config: &str,
+    time_limit: Option<f64>,
+    open_limit: Option<&Bound<'py, PyAny>>,
+    memory_limit: Option<&Bound<'py, PyAny>>,
+    improve: Option<f64>,
+    seed: Option<&Bound<'py, PyAny>>,
+    name: Option<String>,
+) -> PyResult<Bound<'py, PyAny>> {
+    use itags::experiment::{run_with, Config, RunLimits};
+    let config =
+        Config::parse(config).map_err(|e| PyValueError::new_err(format!("config: {e}")))?;
+    let seconds = |what: &str, v: Option<f64>| {
+        v.map(|v| {
+            itags::problem::ranges::positive_seconds(v)
+                .map_err(|e| PyValueError::new_err(format!("{what}: {e}")))
+        })
+        .transpose()
+    };
+    let d = RunLimits::default();
+    let limits = RunLimits {
+        time: seconds("time_limit", time_limit)?.unwrap_or(d.time),
+        open: whole(open_limit, "open_limit", 1)?.unwrap_or(d.open),
+        memory: bytes(memory_limit)?.or(d.memory),
+        improve: seconds("improve", improve)?,
+    };
+    let seed = whole(seed, "seed", 0)?.unwrap_or(0);
+    let source = source(problem, "problem")?;
+    let problem = input::problem_warned(py, &source)?;
+    let name = name.unwrap_or_else(|| match &source {
+        Source::File(path) => path.file_stem().map_or(problem.name().to_string(), |s| {
+            s.to_string_lossy().into_owned()
+        }),
+        _ => problem.name().to_string(),
+    });
+    let cancel = Cancel::new();
+    let record = run::detached(
+        py,
+        || cancel.cancel(),
+        || {
+            let r = run_with(
+                &name,
+                &problem,
+                &config,
+                (limits, seed),
+                Some(cancel.clone()),
+            );
+            serde_json::to_string(&r)
+        },
+    )?
+    .map_err(|e| PyValueError::new_err(e.to_string()))?;
+    from_json(py, &record)
+}
+
 /// The records of an experiment's results file (JSON lines, as `itags
 /// experiment` writes), each a dict; `pandas.DataFrame(read_results(p))`
 /// makes a table of them. A line that is not a record is skipped with a
@@ -506,6 +574,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(path, m)?)?;
     m.add_function(wrap_pyfunction!(generate, m)?)?;
     m.add_function(wrap_pyfunction!(render, m)?)?;
+    m.add_function(wrap_pyfunction!(run_config, m)?)?;
     m.add_function(wrap_pyfunction!(read_results, m)?)?;
     m.add_function(wrap_pyfunction!(to_json, m)?)?;
     Ok(())

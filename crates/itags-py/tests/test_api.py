@@ -317,3 +317,29 @@ def test_the_signatures_the_issue_names_take_positional_arguments(tmp_path):
     small = EXAMPLES / "small.json"
     assert itags.render(small, None, tmp_path / "p.svg", 2.0) is None
     assert (tmp_path / "p.svg").read_text() == itags.render(small)
+
+
+def test_run_gives_the_records_itags_experiment_writes(tmp_path):
+    problems = tmp_path / "problems"
+    cli("generate", "icra2021", "--count", "2", "--robots", "4", "--tasks", "6",
+        "--out-dir", problems)
+    results = tmp_path / "results.jsonl"
+    cli("experiment", "custom", "--config", "itags:0.25", "--config", "cfla2",
+        "--problems", problems, "--time-limit", "5", "-o", results)
+    expected = itags.read_results(results)
+    got = [
+        itags.run(problems / f"{r['problem']}.json", c, time_limit=5)
+        for r in expected[::2]
+        for c in ("itags:0.25", "cfla2")
+    ]
+
+    def timeless(record):
+        return {k: v for k, v in record.items() if not k.endswith("seconds")}
+
+    assert [timeless(r) for r in got] == [timeless(r) for r in expected]
+    assert {r["config"] for r in got} == {"itags-a0.25", "cfla2"}
+    # A dict is named after the problem.
+    problem = json.loads((problems / "icra2021-0.json").read_text())
+    assert itags.run(problem, "sequential")["problem"] == "icra2021-0"
+    with pytest.raises(ValueError, match="config: "):
+        itags.run(problem, "itags:7")

@@ -15,7 +15,7 @@ _Point = Union[Tuple[float, float], Sequence[float], str]
 _Algorithm = Literal["itags", "sequential", "exact", "cfla", "cfla2", "ccf"]
 _Planner = Literal["visibility", "lazy-prm", "straight"]
 
-__all__ = ["ProblemWarning", "ValidationError", "__version__", "generate", "path", "read_results", "render", "schedule", "solve", "to_json", "validate", "verify"]
+__all__ = ["ProblemWarning", "ValidationError", "__version__", "generate", "path", "read_results", "render", "run", "schedule", "solve", "to_json", "validate", "verify"]
 
 __version__: str
 
@@ -83,5 +83,16 @@ def render(
     *,
     force: bool = False,
 ) -> Optional[str]: ...
+def run(
+    problem: _Source,
+    config: str = "itags:0.5",
+    *,
+    time_limit: Optional[float] = None,
+    open_limit: Optional[int] = None,
+    memory_limit: Optional[Union[int, str]] = None,
+    improve: Optional[float] = None,
+    seed: Optional[int] = None,
+    name: Optional[str] = None,
+) -> _Document: ...
 def read_results(path: Union[str, "os.PathLike[str]"]) -> List[_Document]: ...
 def to_json(document: Any) -> str: ...

@@ -147,6 +147,19 @@ pub struct RunLimits {
     pub improve: Option<Duration>,
 }
 
+impl Default for RunLimits {
+    /// The limits of `itags experiment` when none are given: 60 s, 2 million
+    /// open nodes, 2 GiB, no improvement beyond the problem's own.
+    fn default() -> RunLimits {
+        RunLimits {
+            time: Duration::from_secs(60),
+            open: 2_000_000,
+            memory: Some(crate::solve::DEFAULT_MEMORY_LIMIT),
+            improve: None,
+        }
+    }
+}
+
 /// The solver options of a run of `config` on `problem` under `limits`:
 /// the problem's own, overridden by the configuration and the limits.
 pub fn solve_options(
@@ -172,7 +185,22 @@ pub fn solve_options(
 
 /// Solves `problem` (named `name`) with `config` under `limits`.
 pub fn run(name: &str, problem: &Problem, config: &Config, limits: RunLimits, seed: u64) -> Record {
-    let options = solve_options(problem, config, limits, seed);
+    run_with(name, problem, config, (limits, seed), None)
+}
+
+/// [`run`], ended early when `cancel` is raised (the record then says
+/// `limit`, cancelled by the caller).
+pub fn run_with(
+    name: &str,
+    problem: &Problem,
+    config: &Config,
+    (limits, seed): (RunLimits, u64),
+    cancel: Option<crate::Cancel>,
+) -> Record {
+    let options = SolveOptions {
+        cancel,
+        ..solve_options(problem, config, limits, seed)
+    };
     let recorded = RunOptions::of(&options);
     let outcome = Solver::new(problem, options).solve();
     let s = &outcome.stats;
