@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{assert_verifies, examples, itags};
+use common::{assert_verifies, examples, itags, succeed};
 
 #[test]
 fn validate_prints_a_summary_per_valid_file() {
@@ -165,19 +165,14 @@ fn schedule_writes_a_solution_for_an_allocation() {
     let dir = std::env::temp_dir().join(format!("itags-cli-schedule-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let out_file = dir.join("tiny.solution.json");
-    let out = itags()
-        .arg("schedule")
-        .arg(examples().join("tiny.json"))
-        .arg("--allocation")
-        .arg(examples().join("allocations/tiny.json"))
-        .arg("-o")
-        .arg(&out_file)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    succeed(
+        itags()
+            .arg("schedule")
+            .arg(examples().join("tiny.json"))
+            .arg("--allocation")
+            .arg(examples().join("allocations/tiny.json"))
+            .arg("-o")
+            .arg(&out_file),
     );
     let v: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&out_file).unwrap()).unwrap();
@@ -352,18 +347,13 @@ fn solve_prints_a_verified_solution_and_documented_exit_codes() {
     let solution = dir.join("tiny.json");
     for picture in ["tiny.svg", "tiny.png"] {
         let path = dir.join(picture);
-        let out = itags()
-            .arg("render")
-            .arg(examples().join("tiny.json"))
-            .arg(&solution)
-            .arg("-o")
-            .arg(&path)
-            .output()
-            .unwrap();
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
+        succeed(
+            itags()
+                .arg("render")
+                .arg(examples().join("tiny.json"))
+                .arg(&solution)
+                .arg("-o")
+                .arg(&path),
         );
         let bytes = std::fs::read(&path).unwrap();
         match picture.ends_with(".png") {

@@ -2,7 +2,7 @@
 
 mod common;
 
-use common::{assert_verifies, examples, itags, read_records};
+use common::{assert_verifies, examples, itags, read_records, succeed};
 
 #[test]
 fn generate_writes_valid_deterministic_problems() {
@@ -470,18 +470,13 @@ fn generate_emergency_and_the_baselines_suite_end_to_end() {
         );
     }
     let results = dir.join("results.jsonl");
-    let out = itags()
-        .args(["experiment", "baselines", "--problems"])
-        .arg(&problems)
-        .arg("--output")
-        .arg(&results)
-        .args(["--time-limit", "30"])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    succeed(
+        itags()
+            .args(["experiment", "baselines", "--problems"])
+            .arg(&problems)
+            .arg("--output")
+            .arg(&results)
+            .args(["--time-limit", "30"]),
     );
     let records: Vec<serde_json::Value> = read_records(&results);
     let configs: Vec<&str> = records

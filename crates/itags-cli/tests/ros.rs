@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::itags;
+use common::{itags, succeed};
 
 use std::path::PathBuf;
 
@@ -51,18 +51,13 @@ fn the_depot_solves_and_verifies() {
     assert_eq!(strip(&solution), strip(&again));
 
     let picture = dir.join("depot.svg");
-    let out = itags()
-        .arg("render")
-        .arg(depot())
-        .arg(&solution)
-        .arg("-o")
-        .arg(&picture)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    succeed(
+        itags()
+            .arg("render")
+            .arg(depot())
+            .arg(&solution)
+            .arg("-o")
+            .arg(&picture),
     );
     let svg = std::fs::read_to_string(&picture).unwrap();
     assert!(svg.matches("<polygon").count() > 10, "the map's polygons");
@@ -70,17 +65,14 @@ fn the_depot_solves_and_verifies() {
 
 #[test]
 fn path_goes_round_the_walls_and_names_the_cells_it_cannot_start_in() {
-    let out = itags()
-        .arg("path")
-        .arg(depot())
-        .args(["--species", "forklift", "--from", "dock", "--to", "1.0,1.5"])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let out = succeed(itags().arg("path").arg(depot()).args([
+        "--species",
+        "forklift",
+        "--from",
+        "dock",
+        "--to",
+        "1.0,1.5",
+    ]));
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["status"], "ok");
     let straight = (3.6f64.powi(2) + 0.6f64.powi(2)).sqrt();

@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::itags;
+use common::{itags, succeed};
 
 use std::collections::BTreeSet;
 use std::path::Path;
@@ -33,26 +33,9 @@ fn three_shards_are_the_whole_experiment_and_merge_back() {
         &problems,
         &["--count", "5", "--robots", "6..8", "--tasks", "12..20"],
     );
-    let run = |out: &Path, shard: Option<&str>| {
-        let mut c = itags();
-        c.args([
-            "experiment",
-            "custom",
-            "--config",
-            "itags:0.5",
-            "--config",
-            "itags:0",
-            "--problems",
-        ])
-        .arg(&problems)
-        .arg("-o")
-        .arg(out);
-        if let Some(s) = shard {
-            c.args(["--shard", s]);
-        }
-        let o = c.output().unwrap();
-        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-        String::from_utf8_lossy(&o.stderr).to_string()
+    let run = |out: &Path, shard: Option<&str>| match shard {
+        Some(s) => two_alphas(&problems, out, &["--shard", s]),
+        None => two_alphas(&problems, out, &[]),
     };
     let whole = dir.join("all.jsonl");
     run(&whole, None);
@@ -211,26 +194,7 @@ fn slurm_scripts_run_as_shards_and_merge_to_the_whole_experiment() {
         &problems,
         &["--count", "6", "--robots", "6..8", "--tasks", "12..16"],
     );
-    let experiment = |extra: &[&str], out: &Path| {
-        let o = itags()
-            .args([
-                "experiment",
-                "custom",
-                "--config",
-                "itags:0.5",
-                "--config",
-                "itags:0",
-                "--problems",
-            ])
-            .arg(&problems)
-            .arg("-o")
-            .arg(out)
-            .args(extra)
-            .output()
-            .unwrap();
-        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-        String::from_utf8_lossy(&o.stderr).to_string()
-    };
+    let experiment = |extra: &[&str], out: &Path| two_alphas(&problems, out, extra);
     let cluster = dir.join("cluster");
     let merged = dir.join("merged results.jsonl");
     let said = experiment(
@@ -272,4 +236,27 @@ fn slurm_scripts_run_as_shards_and_merge_to_the_whole_experiment() {
     assert_eq!(runs(&merged).len(), 12);
     assert_eq!(set(&merged), set(&local));
     std::fs::remove_dir_all(&dir).ok();
+}
+
+/// `itags experiment custom --config itags:0.5 --config itags:0` on
+/// `problems` into `out`, with `extra` arguments, which must succeed; what
+/// it said on standard error.
+fn two_alphas(problems: &Path, out: &Path, extra: &[&str]) -> String {
+    let o = succeed(
+        itags()
+            .args([
+                "experiment",
+                "custom",
+                "--config",
+                "itags:0.5",
+                "--config",
+                "itags:0",
+            ])
+            .arg("--problems")
+            .arg(problems)
+            .arg("-o")
+            .arg(out)
+            .args(extra),
+    );
+    String::from_utf8_lossy(&o.stderr).to_string()
 }
