@@ -3,7 +3,7 @@
 use std::process::ExitCode;
 
 use itags::problem::Problem;
-use itags::render::Rasteriser;
+use itags::render::{PictureKind, Rasteriser};
 
 /// Exit status when every input was fine.
 pub const EXIT_OK: u8 = 0;
@@ -113,20 +113,6 @@ pub fn range(text: &str, what: &str) -> Result<std::ops::RangeInclusive<usize>, 
     Ok(lo..=hi)
 }
 
-#[derive(Clone, Copy, PartialEq, Eq)]
-pub enum PictureKind {
-    Svg,
-    Png,
-}
-
-pub fn picture_kind(path: &std::path::Path) -> Option<PictureKind> {
-    match path.extension()?.to_str()?.to_ascii_lowercase().as_str() {
-        "svg" => Some(PictureKind::Svg),
-        "png" => Some(PictureKind::Png),
-        _ => None,
-    }
-}
-
 /// Writes an SVG drawing to `path`, rasterised when it is a .png. The
 /// rasteriser is made at the first PNG (it loads the system's fonts) and
 /// kept for the next ones; a machine without fonts is warned about then.
@@ -136,7 +122,7 @@ pub fn write_picture(
     scale: f32,
     rasteriser: &mut Option<Rasteriser>,
 ) -> Result<(), String> {
-    match picture_kind(path) {
+    match PictureKind::of(path) {
         Some(PictureKind::Png) => {
             let rasteriser = rasteriser.get_or_insert_with(|| {
                 let r = Rasteriser::new();

@@ -11,7 +11,7 @@ pub fn render_picture(
     scale: f32,
     force: bool,
 ) -> ExitCode {
-    if picture_kind(output).is_none() {
+    if itags::render::PictureKind::of(output).is_none() {
         return usage(&format!(
             "{}: name the picture .svg or .png",
             output.display()

@@ -99,32 +99,25 @@ fn solve<'py>(
     let cancel = Cancel::new();
     options.cancel = Some(cancel.clone());
     let callback = progress.map(Bound::unbind);
-    let failed = std::sync::Mutex::new(None);
-    let text = run::detached(
+    let (text, failed) = run::detached(
         py,
         || cancel.cancel(),
         || {
-            let solver = Solver::new(&problem, options);
-            let outcome = solver.solve_with(|p| {
-                let Some(callback) = &callback else {
+            // What the callback raised; once it has, it is not called again.
+            let mut failed: Option<PyErr> = None;
+            let outcome = Solver::new(&problem, options).solve_with(|p| {
+                let Some(callback) = callback.as_ref().filter(|_| failed.is_none()) else {
                     return;
                 };
-                // Once it has raised, it is not called again.
-                if failed.lock().map_or(true, |f| f.is_some()) {
-                    return;
-                }
                 if let Err(e) = Python::attach(|py| callback.call1(py, (progress_dict(py, p)?,))) {
                     cancel.cancel();
-                    failed
-                        .lock()
-                        .unwrap_or_else(|e| e.into_inner())
-                        .get_or_insert(e);
+                    failed = Some(e);
                 }
             });
-            to_pretty_json(&outcome.solution)
+            (to_pretty_json(&outcome.solution), failed)
         },
     )?;
-    if let Some(e) = failed.into_inner().unwrap_or_else(|e| e.into_inner()) {
+    if let Some(e) = failed {
         return Err(e);
     }
     from_json(py, &text)
@@ -147,22 +140,23 @@ fn bytes(value: Option<&Bound<'_, PyAny>>) -> PyResult<Option<u64>> {
     let Some(value) = value else {
         return Ok(None);
     };
-    let text = match value.extract::<String>() {
-        Ok(t) => t,
-        Err(_) => value.str()?.to_string(),
-    };
-    itags::solve::parse_bytes(&text)
+    itags::solve::parse_bytes(&text_of(value)?)
         .map(Some)
         .map_err(|e| PyValueError::new_err(format!("memory_limit: {e}")))
 }
 
+/// A `str` as it is, anything else (a number) as `str()` writes it.
+fn text_of(value: &Bound<'_, PyAny>) -> PyResult<String> {
+    match value.extract::<String>() {
+        Ok(t) => Ok(t),
+        Err(_) => Ok(value.str()?.to_string()),
+    }
+}
+
 /// `evaluate`: "all" or a number of children.
 fn evaluate_choice(value: &Bound<'_, PyAny>) -> PyResult<Evaluate> {
-    let text = match value.extract::<String>() {
-        Ok(t) => t,
-        Err(_) => value.str()?.to_string(),
-    };
-    text.parse()
+    text_of(value)?
+        .parse()
         .map_err(|e| PyValueError::new_err(format!("evaluate: {e}")))
 }
 
@@ -438,23 +432,19 @@ fn render<'py>(
     let Some(path) = path else {
         return Ok(Some(svg));
     };
-    let png = path
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("png"));
-    let svg_ext = path
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("svg"));
-    let bytes = if png {
-        run::detached(py, || {}, || itags::render::png(&svg, scale))?
-            .map_err(|e| PyValueError::new_err(e.to_string()))?
-            .bytes
-    } else if svg_ext {
-        svg.into_bytes()
-    } else {
-        return Err(PyValueError::new_err(format!(
-            "{}: name the picture .svg or .png",
-            path.display()
-        )));
+    let bytes = match itags::render::PictureKind::of(&path) {
+        Some(itags::render::PictureKind::Png) => {
+            run::detached(py, || {}, || itags::render::png(&svg, scale))?
+                .map_err(|e| PyValueError::new_err(e.to_string()))?
+                .bytes
+        }
+        Some(itags::render::PictureKind::Svg) => svg.into_bytes(),
+        None => {
+            return Err(PyValueError::new_err(format!(
+                "{}: name the picture .svg or .png",
+                path.display()
+            )))
+        }
     };
     std::fs::write(&path, bytes).map_err(|e| {
         pyo3::exceptions::PyOSError::new_err(format!("cannot write {}: {e}", path.display()))

@@ -44,6 +44,32 @@ const SPACING: f64 = 10.0;
 /// on any background.
 const STYLE: &str = "<style>.label, .outside { stroke: #ffffff; stroke-width: 3px; stroke-linejoin: round; stroke-opacity: 0.85; paint-order: stroke; }</style>";
 
+/// What kind of picture a file name asks for, by its extension.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PictureKind {
+    /// `.svg`: the drawing as it is.
+    Svg,
+    /// `.png`: the drawing rasterised.
+    Png,
+}
+
+impl PictureKind {
+    /// The kind `path` names (`.svg` or `.png`, in any case), or None.
+    ///
+    /// ```
+    /// use itags::render::PictureKind;
+    /// assert_eq!(PictureKind::of("map.PNG".as_ref()), Some(PictureKind::Png));
+    /// assert_eq!(PictureKind::of("map.gif".as_ref()), None);
+    /// ```
+    pub fn of(path: &std::path::Path) -> Option<PictureKind> {
+        match path.extension()?.to_str()?.to_ascii_lowercase().as_str() {
+            "svg" => Some(PictureKind::Svg),
+            "png" => Some(PictureKind::Png),
+            _ => None,
+        }
+    }
+}
+
 /// Why a picture of `solution` would mislead, if it would: it claims to be
 /// solved but fails verification (another problem's solution, paths
 /// through buildings), and would look like an answer. Says how many
