@@ -4,8 +4,8 @@ use std::process::ExitCode;
 
 use itags::geometry::Point;
 use itags::motion::path_document;
+use itags::problem::to_pretty_json;
 use itags::problem::PlannerKind;
-use itags::problem::{to_pretty_json, SpeciesId};
 
 use crate::common::*;
 
@@ -20,16 +20,13 @@ pub fn path(
     let Some(problem) = load(file) else {
         return ExitCode::from(EXIT_INVALID);
     };
-    let Some(sid) = problem.species().iter().position(|s| s.name == species) else {
-        let known: Vec<&str> = problem.species().iter().map(|s| s.name.as_str()).collect();
-        return usage(&format!(
-            "unknown species \"{species}\"; known species: {}",
-            known.join(", ")
-        ));
+    let sid = match problem.species_named(species) {
+        Ok(s) => s,
+        Err(e) => return usage(&e),
     };
     let point = |text: &str| -> Result<Point, String> {
-        if let Some(place) = problem.places().iter().find(|p| p.name == text) {
-            return Ok(problem.point(place.point));
+        if let Some(p) = problem.place_point(text) {
+            return Ok(p);
         }
         let parsed: Option<Vec<f64>> = text.split(',').map(|v| v.trim().parse().ok()).collect();
         match parsed.as_deref() {
@@ -44,7 +41,7 @@ pub fn path(
         (Err(e), _) | (_, Err(e)) => return usage(&e),
     };
     let choice = problem.solver_options().motion(planner, seed);
-    let (found, out) = path_document(&problem, SpeciesId::from(sid), (a, b), choice);
+    let (found, out) = path_document(&problem, sid, (a, b), choice);
     let code = if found { EXIT_OK } else { EXIT_INVALID };
     out_raw!("{}", to_pretty_json(&out));
     ExitCode::from(code)

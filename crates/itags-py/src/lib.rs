@@ -12,7 +12,7 @@ use pyo3::types::{PyDict, PyList};
 
 use itags::domain::{Domain, DomainOptions, Generator, MapKind};
 use itags::geometry::Point;
-use itags::problem::{read_allocation, to_pretty_json, AllocationError, PlannerKind, SpeciesId};
+use itags::problem::{read_allocation, to_pretty_json, AllocationError, PlannerKind};
 use itags::solution::SolutionFile;
 use itags::solve::{Algorithm, Choices, Evaluate, Solver};
 use itags::Cancel;
@@ -260,13 +260,9 @@ fn path<'py>(
     seed: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let problem = input::problem_warned(py, &source(problem, "problem")?)?;
-    let Some(sid) = problem.species().iter().position(|s| s.name == species) else {
-        let known: Vec<&str> = problem.species().iter().map(|s| s.name.as_str()).collect();
-        return Err(PyValueError::new_err(format!(
-            "unknown species \"{species}\"; known species: {}",
-            known.join(", ")
-        )));
-    };
+    let sid = problem
+        .species_named(species)
+        .map_err(PyValueError::new_err)?;
     let ends = (point(&problem, start)?, point(&problem, goal)?);
     let choice = problem.solver_options().motion(
         named::<PlannerKind>(planner, "planner")?,
@@ -275,15 +271,15 @@ fn path<'py>(
     let (_, doc) = run::detached(
         py,
         || {},
-        || itags::motion::path_document(&problem, SpeciesId::from(sid), ends, choice),
+        || itags::motion::path_document(&problem, sid, ends, choice),
     )?;
     from_json(py, &to_pretty_json(&doc))
 }
 
 fn point(problem: &itags::Problem, value: &Bound<'_, PyAny>) -> PyResult<Point> {
     if let Ok(name) = value.extract::<String>() {
-        return match problem.places().iter().find(|p| p.name == name) {
-            Some(place) => Ok(problem.point(place.point)),
+        return match problem.place_point(&name) {
+            Some(p) => Ok(p),
             None => Err(PyValueError::new_err(format!(
                 "\"{name}\" is not a place of the problem; give (x, y) or a place's name"
             ))),

@@ -524,6 +524,27 @@ impl Problem {
             .map(TaskId::from)
     }
 
+    /// The species of that name, or why there is none, naming the known
+    /// ones (the words of `itags path` and `itags.path`).
+    pub fn species_named(&self, name: &str) -> Result<SpeciesId, String> {
+        match self.species.iter().position(|s| s.name == name) {
+            Some(i) => Ok(SpeciesId::from(i)),
+            None => {
+                let known: Vec<&str> = self.species.iter().map(|s| s.name.as_str()).collect();
+                Err(format!(
+                    "unknown species \"{name}\"; known species: {}",
+                    known.join(", ")
+                ))
+            }
+        }
+    }
+
+    /// Where the place of that name is, if there is one.
+    pub fn place_point(&self, name: &str) -> Option<Point> {
+        let place = self.places.iter().find(|p| p.name == name)?;
+        Some(self.point(place.point))
+    }
+
     /// The robot of that name, if there is one.
     pub fn robot_by_name(&self, name: &str) -> Option<RobotId> {
         self.robots
