@@ -34,6 +34,7 @@ use std::path::{Component, Path, PathBuf};
 
 use serde_json::{Map, Value};
 
+use super::read::{array, get, index, non_negative, number, object, string};
 use super::{ImportError, Imported};
 use crate::geometry::Point;
 use crate::problem::file::{
@@ -663,55 +664,6 @@ fn relative(from: &Path, to: &Path) -> PathBuf {
     out
 }
 
-/// `key` of `o`, which is at `entry` (`""` for the document).
-fn get<'a>(o: &'a Map<String, Value>, key: &str, entry: &str) -> Result<&'a Value, ImportError> {
-    o.get(key).ok_or_else(|| {
-        let at = if entry.is_empty() {
-            key.to_string()
-        } else {
-            format!("{entry}.{key}")
-        };
-        ImportError::new(at, "missing")
-    })
-}
-
-fn object<'a>(v: &'a Value, entry: &str) -> Result<&'a Map<String, Value>, ImportError> {
-    v.as_object()
-        .ok_or_else(|| ImportError::new(entry, format!("is {}; expected an object", kind(v))))
-}
-
-fn array<'a>(v: &'a Value, entry: &str) -> Result<&'a Vec<Value>, ImportError> {
-    v.as_array()
-        .ok_or_else(|| ImportError::new(entry, format!("is {}; expected an array", kind(v))))
-}
-
-fn string<'a>(v: &'a Value, entry: &str) -> Result<&'a str, ImportError> {
-    v.as_str()
-        .ok_or_else(|| ImportError::new(entry, format!("is {}; expected a string", kind(v))))
-}
-
-/// A finite number.
-fn number(v: &Value, entry: &str) -> Result<f64, ImportError> {
-    match v.as_f64() {
-        Some(x) if x.is_finite() => Ok(x),
-        _ => Err(ImportError::new(
-            entry,
-            format!("is {}; expected a number", kind(v)),
-        )),
-    }
-}
-
-fn non_negative(v: &Value, entry: &str) -> Result<f64, ImportError> {
-    let x = number(v, entry)?;
-    if x < 0.0 {
-        return Err(ImportError::new(
-            entry,
-            format!("is {x}; must be 0 or more"),
-        ));
-    }
-    Ok(x)
-}
-
 /// An array of numbers >= 0 (a trait vector).
 fn amounts(v: &Value, entry: &str) -> Result<Vec<f64>, ImportError> {
     array(v, entry)?
@@ -719,20 +671,6 @@ fn amounts(v: &Value, entry: &str) -> Result<Vec<f64>, ImportError> {
         .enumerate()
         .map(|(k, x)| non_negative(x, &format!("{entry}[{k}]")))
         .collect()
-}
-
-/// An index into `len` entries of `of`.
-fn index(v: &Value, entry: &str, len: usize, of: &str) -> Result<usize, ImportError> {
-    match v.as_u64() {
-        Some(i) if (i as usize) < len => Ok(i as usize),
-        _ => Err(ImportError::new(
-            entry,
-            format!(
-                "is {v}; expected an index into {of}, 0 to {}",
-                len as i64 - 1
-            ),
-        )),
-    }
 }
 
 /// A non-empty name not yet in `seen`.
@@ -748,16 +686,4 @@ fn unique_name(v: &Value, entry: &str, seen: &mut HashSet<String>) -> Result<Str
         ));
     }
     Ok(name.to_string())
-}
-
-/// What kind of JSON value `v` is, for messages.
-fn kind(v: &Value) -> String {
-    match v {
-        Value::Null => "null".into(),
-        Value::Bool(b) => b.to_string(),
-        Value::Number(n) => n.to_string(),
-        Value::String(s) => format!("\"{s}\""),
-        Value::Array(_) => "an array".into(),
-        Value::Object(_) => "an object".into(),
-    }
 }

@@ -8,6 +8,7 @@
 
 pub mod grstapse;
 pub mod mrta;
+mod read;
 
 use crate::problem::file::ProblemFile;
 

@@ -33,6 +33,7 @@
 
 use serde_json::Value;
 
+use super::read::{array, non_negative};
 use super::{ImportError, Imported};
 use crate::domain::mrta::{MrtaInstance, MrtaTask};
 use crate::geometry::Point;
@@ -136,27 +137,6 @@ pub fn import(text: &str, name: &str) -> Result<Imported, ImportError> {
     })
 }
 
-/// A finite, non-negative number at `entry`.
-fn number(v: &Value, entry: &str) -> Result<f64, ImportError> {
-    match v.as_f64() {
-        Some(x) if x.is_finite() && x >= 0.0 => Ok(x),
-        Some(x) => Err(ImportError::new(
-            entry,
-            format!("is {x}; must be 0 or more"),
-        )),
-        None => Err(ImportError::new(
-            entry,
-            format!("is {v}; expected a number"),
-        )),
-    }
-}
-
-/// An array at `entry`.
-fn array<'a>(v: &'a Value, entry: &str) -> Result<&'a Vec<Value>, ImportError> {
-    v.as_array()
-        .ok_or_else(|| ImportError::new(entry, "expected an array"))
-}
-
 /// Rows of non-negative numbers (rows of any length; see [`width`]).
 fn matrix(v: &Value, entry: &str) -> Result<Vec<Vec<f64>>, ImportError> {
     array(v, entry)?
@@ -166,7 +146,7 @@ fn matrix(v: &Value, entry: &str) -> Result<Vec<Vec<f64>>, ImportError> {
             array(row, &format!("{entry}[{i}]"))?
                 .iter()
                 .enumerate()
-                .map(|(j, x)| number(x, &format!("{entry}[{i}][{j}]")))
+                .map(|(j, x)| non_negative(x, &format!("{entry}[{i}][{j}]")))
                 .collect()
         })
         .collect()
@@ -199,7 +179,7 @@ fn vector(v: &Value, entry: &str, len: usize) -> Result<Vec<f64>, ImportError> {
     items
         .iter()
         .enumerate()
-        .map(|(i, x)| number(x, &format!("{entry}[{i}]")))
+        .map(|(i, x)| non_negative(x, &format!("{entry}[{i}]")))
         .collect()
 }
 
