@@ -214,7 +214,7 @@ def test_schedule_is_the_command_lines(tmp_path):
     expected = cli("schedule", small, "--allocation", alloc_file).stdout
     got = itags.schedule(small, allocation)
     assert without_times(itags.to_json(got)) == without_times(expected)
-    assert got["makespan"] >= solution["makespan"] - 1e-9 or got["status"] == "solved"
+    assert got["status"] == "solved" and got["allocation"] == allocation
     assert itags.verify(small, got) == []
     with pytest.raises(ValueError, match='unknown task "nope"'):
         itags.schedule(small, {"nope": ["ft-1"]})

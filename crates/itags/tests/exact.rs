@@ -113,13 +113,7 @@ fn exact_matches_brute_force_on_tiny_random_problems() {
 /// of the mrta form: none of 10 is proven within 30 s.)
 #[test]
 fn exact_at_a_time_limit_returns_the_best_found() {
-    let generator = itags::domain::mrta::Mrta {
-        robots: 6..=6,
-        tasks: 15..=15,
-        return_depot: true,
-        ..Default::default()
-    };
-    let (p, _) = Problem::from_file(&generator.generate(0), None).unwrap();
+    let p = six_by_fifteen();
     let options = SolveOptions {
         algorithm: Algorithm::Exact,
         time_limit: Some(std::time::Duration::from_millis(300)),
@@ -146,13 +140,7 @@ fn exact_at_a_time_limit_returns_the_best_found() {
 /// examples/medium.json searched for the file's whole 120 s).
 #[test]
 fn exact_at_a_node_limit_stops_the_branch_and_bound() {
-    let generator = itags::domain::mrta::Mrta {
-        robots: 6..=6,
-        tasks: 15..=15,
-        return_depot: true,
-        ..Default::default()
-    };
-    let (p, _) = Problem::from_file(&generator.generate(0), None).unwrap();
+    let p = six_by_fifteen();
     for limit in [1, 50, 5000] {
         let options = SolveOptions {
             algorithm: Algorithm::Exact,
@@ -212,4 +200,16 @@ fn exact_claims_nothing_with_a_sampling_planner() {
     assert!(!o.stats.exact.unwrap().proven_optimal);
     assert_eq!(o.stats.lower_bound, itags::schedule::lower_bound(&p));
     assert!(verify(&p, &o.solution).is_empty());
+}
+
+/// 6 robots x 15 tasks of the mrta form with an end depot (seed 0): too
+/// large for the branch and bound to finish quickly.
+fn six_by_fifteen() -> Problem {
+    let generator = itags::domain::mrta::Mrta {
+        robots: 6..=6,
+        tasks: 15..=15,
+        return_depot: true,
+        ..Default::default()
+    };
+    Problem::from_file(&generator.generate(0), None).unwrap().0
 }
