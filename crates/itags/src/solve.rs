@@ -70,6 +70,10 @@ pub struct SolveOptions {
     /// starting with "cancelled". Changes nothing else and is never
     /// written to any output; None by default and from the problem.
     pub cancel: Option<Cancel>,
+    /// Whether ITAGS may start the greedy dive when it goes long without
+    /// an answer; see
+    /// [`SearchOptions::dive`](crate::allocate::SearchOptions::dive).
+    pub dive: bool,
 }
 
 impl Default for SolveOptions {
@@ -91,6 +95,7 @@ impl Default for SolveOptions {
             improve: s.improve,
             baseline_step: 1.0,
             cancel: None,
+            dive: s.dive,
         }
     }
 }
@@ -129,6 +134,7 @@ impl SolveOptions {
             evaluate: self.evaluate,
             improve: self.improve,
             cancel: self.cancel.clone(),
+            dive: self.dive,
         }
     }
 }

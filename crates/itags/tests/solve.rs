@@ -127,7 +127,8 @@ fn hand_worked_coalitions() {
 
 /// With alpha = 1 the search looks at makespans only. A task that either a
 /// far fast robot or a near slow one can do alone: ITAGS with NSQ picks the
-/// coalition that finishes first, APR alone takes the first it meets.
+/// coalition that finishes first, and so does APR alone, whose tie (both
+/// children meet the task) goes to the least makespan.
 #[test]
 fn nsq_prefers_the_shorter_schedule() {
     let p = parse(serde_json::json!({
@@ -157,10 +158,11 @@ fn nsq_prefers_the_shorter_schedule() {
     // b-fast: 100 / 10 = 10 s of travel, lift [10, 11].
     assert_eq!(nsq.solution.allocation.unwrap()["lift"], ["b-fast"]);
     assert_eq!(nsq.solution.makespan, Some(11.0));
-    // APR alone ties both children at 0 and keeps the first generated (a-slow).
+    // APR alone ties both children at 0; the first generated (a-slow)
+    // would end at 101 s.
     let apr = run(0.0);
-    assert_eq!(apr.solution.allocation.unwrap()["lift"], ["a-slow"]);
-    assert_eq!(apr.solution.makespan, Some(101.0));
+    assert_eq!(apr.solution.allocation.unwrap()["lift"], ["b-fast"]);
+    assert_eq!(apr.solution.makespan, Some(11.0));
 }
 
 #[test]
@@ -272,10 +274,12 @@ fn limits_end_the_run_with_a_status() {
 
     // The memory limit: a run of 20 expansions peaks at `full` bytes; half
     // of that ends the run early, just after the estimate crosses it.
+    // Without the greedy dive, whose nodes are not the search's memory.
     let with = |node_limit, memory_limit| SolveOptions {
         alpha: 1.0,
         node_limit,
         memory_limit,
+        dive: false,
         ..SolveOptions::default()
     };
     let full = Solver::new(&p, with(Some(20), None)).solve().stats;

@@ -12,8 +12,12 @@ use crate::schedule::{Schedule, Scheduler};
 use crate::stop::Deadline;
 
 /// The children worth generating: a robot on a task that still lacks a
-/// trait the robot has.
-pub(super) fn children(problem: &Problem, alloc: &Allocation) -> Vec<(TaskId, RobotId)> {
+/// trait the robot has, if it `can` do the task.
+pub(super) fn children(
+    problem: &Problem,
+    alloc: &Allocation,
+    can: impl Fn(TaskId, RobotId) -> bool,
+) -> Vec<(TaskId, RobotId)> {
     let q = problem.robot_traits();
     let traits = problem.traits().len();
     let mut out = Vec::new();
@@ -25,7 +29,7 @@ pub(super) fn children(problem: &Problem, alloc: &Allocation) -> Vec<(TaskId, Ro
             continue;
         }
         for r in (0..problem.robots().len()).map(RobotId::from) {
-            if !alloc.has(t, r) && lacking.iter().any(|&u| q.get(r.index(), u) > 0.0) {
+            if !alloc.has(t, r) && lacking.iter().any(|&u| q.get(r.index(), u) > 0.0) && can(t, r) {
                 out.push((t, r));
             }
         }

@@ -25,7 +25,9 @@
 use std::time::Instant;
 
 use super::search::{self, Run};
-use super::{time_limit_reached, ExactStats, Progress, SearchOptions, SearchOutcome, SearchStats};
+use super::{
+    time_limit_reached, ExactStats, FoundBy, Progress, SearchOptions, SearchOutcome, SearchStats,
+};
 use crate::motion::Motion;
 use crate::problem::traits::unmet;
 use crate::problem::{Algorithm, Allocation, PlannerKind, Problem, RobotId, TaskId};
@@ -396,7 +398,10 @@ pub(super) fn run(
         .as_deref()
         .and_then(|o| timed_order(problem, motion, options, o))
     {
-        Some(better) if better.1.makespan < bb.incumbent * (1.0 + 1e-9) => Some(better),
+        Some(better) if better.1.makespan < bb.incumbent * (1.0 + 1e-9) => {
+            stats.found_by = Some(FoundBy::Exact);
+            Some(better)
+        }
         _ => first.found,
     };
     let finished = !bb.stopped;

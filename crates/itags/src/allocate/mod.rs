@@ -18,6 +18,7 @@ mod children;
 mod exact;
 pub mod heuristics;
 mod improve;
+mod load;
 mod nodes;
 mod reach;
 mod search;
@@ -77,6 +78,10 @@ pub struct SearchOptions {
     /// Raised from another thread, ends the search soon after, as a limit
     /// does (see [`Cancel`]). Never written to any output.
     pub cancel: Option<Cancel>,
+    /// Whether ITAGS may start the greedy dive when it goes long without an
+    /// answer (see docs/solving.md, "Always an answer"). Default true;
+    /// false runs the paper's search alone.
+    pub dive: bool,
 }
 
 impl Default for SearchOptions {
@@ -96,6 +101,7 @@ impl Default for SearchOptions {
             evaluate: Evaluate::DEFAULT,
             improve: None,
             cancel: None,
+            dive: true,
         }
     }
 }
@@ -229,6 +235,9 @@ pub struct SearchStats {
     /// What `--algorithm exact` did.
     #[serde(flatten, skip_serializing_if = "Option::is_none")]
     pub exact: Option<ExactStats>,
+    /// Which method found the answer (None: there is none).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub found_by: Option<FoundBy>,
     /// The limit that ended a run which has a solution (the best found by
     /// then, returned as solved).
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -240,6 +249,35 @@ pub struct SearchStats {
     /// Tasks completed, counted as `tasks_allocated` is.
     #[serde(skip)]
     pub tasks_completed: u64,
+}
+
+/// The method that found a run's answer: `stats.found_by`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, strum::Display, strum::IntoStaticStr)]
+pub enum FoundBy {
+    /// The TETAQ search: the first allocation it took that meets every
+    /// task, or, when a limit came first, the best such allocation it had
+    /// generated.
+    #[strum(serialize = "tetaq")]
+    Tetaq,
+    /// ITAGS_S's search on APR alone.
+    #[strum(serialize = "sequential")]
+    Sequential,
+    /// The greedy dive (APR first, then the makespan) that the TETAQ
+    /// search starts when it has gone long without an answer.
+    #[strum(serialize = "greedy")]
+    Greedy,
+    /// The local search of `--improve`.
+    #[strum(serialize = "local")]
+    Local,
+    /// The exact solver's branch and bound.
+    #[strum(serialize = "exact")]
+    Exact,
+}
+
+impl Serialize for FoundBy {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(<&'static str>::from(*self))
+    }
 }
 
 /// What the improvement phase (`--improve`) did.
@@ -327,7 +365,7 @@ pub struct Progress {
 /// task, on a planner that finds a path whenever there is one, must bring
 /// what it requires). Generators use it to leave out hopeless problems.
 pub fn unreachable(problem: &Problem, motion: &Motion) -> Option<String> {
-    reach::reachability(problem, motion, false)
+    reach::reachability(problem, motion, PlannerKind::Visibility).err()
 }
 
 /// Runs ITAGS (or ITAGS_S) on `problem`, calling `progress` about four

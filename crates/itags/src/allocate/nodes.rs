@@ -14,8 +14,9 @@ use crate::schedule::Schedule;
 #[derive(Clone, Copy)]
 pub(super) struct Node {
     pub(super) key: f64,
+    /// What breaks ties of the key, least first (see `Search::push_child`).
+    pub(super) tie: f64,
     pub(super) seq: u64,
-    pub(super) mismatch: f64,
     pub(super) origin: Origin,
     /// Keyed on an estimate of its makespan: not scheduled yet.
     pub(super) estimated: bool,
@@ -31,11 +32,13 @@ impl PartialEq for Node {
 }
 impl Eq for Node {}
 impl Ord for Node {
-    /// Lowest key first, then the earliest generated: deterministic.
+    /// Lowest key first, then the lowest tie, then the earliest generated:
+    /// deterministic.
     fn cmp(&self, other: &Self) -> Ordering {
         other
             .key
             .total_cmp(&self.key)
+            .then_with(|| other.tie.total_cmp(&self.tie))
             .then_with(|| other.seq.cmp(&self.seq))
     }
 }
