@@ -17,6 +17,7 @@ prints again without running anything.
 import argparse
 import json
 import os
+import resource
 import shutil
 import statistics
 import subprocess
@@ -66,10 +67,17 @@ def size_label(problem_path):
 
 
 def run(cmd):
-    """Runs `cmd`; returns (exit status, wall seconds, standard error)."""
+    """Runs `cmd`; returns (exit status, wall seconds, CPU seconds, standard
+    error). The CPU time (user + system of the child) shows how much of the
+    machine a run really had: on a shared machine it can be far below
+    wall time x cores."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     clock = time.monotonic()
     done = subprocess.run(cmd, capture_output=True, text=True)
-    return done.returncode, time.monotonic() - clock, done.stderr
+    wall = time.monotonic() - clock
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    return done.returncode, wall, cpu, done.stderr
 
 
 def verify(itags, problem, solution):
@@ -90,12 +98,13 @@ def read_answer(path):
 
 def one_method(itags, name, cmd, problem, solution):
     """Runs one method on one problem and checks its answer."""
-    code, wall, err = run(cmd)
+    code, wall, cpu, err = run(cmd)
     makespan, bound, status = read_answer(solution)
     ok, message = verify(itags, problem, solution) if makespan is not None else (False, err.strip())
     return {
         f"{name}_exit": code,
         f"{name}_seconds": wall,
+        f"{name}_cpu_seconds": cpu,
         f"{name}_makespan": makespan,
         f"{name}_bound": bound,
         f"{name}_status": status,
@@ -140,11 +149,19 @@ def cell(value, verified=True):
     return text if verified else f"{text} (INVALID)"
 
 
+def cpu_cell(r):
+    """CPU seconds of both runs (absent from older results files)."""
+    if "itags_cpu_seconds" not in r:
+        return "-"
+    return f"{r['itags_cpu_seconds']:.1f} / {r['cpsat_cpu_seconds']:.1f}"
+
+
 def table(records):
     """One Markdown table (one size, one budget) with its summary row."""
     lines = [
-        "| instance | itags | itags bound | CP-SAT | CP-SAT bound | CP-SAT status | winner | itags / CP-SAT |",
-        "|---|---|---|---|---|---|---|---|",
+        "| instance | itags | itags bound | CP-SAT | CP-SAT bound | CP-SAT status | winner | itags / CP-SAT "
+        "| CPU s itags / CP-SAT |",
+        "|---|---|---|---|---|---|---|---|---|",
     ]
     ratios, wins = [], {"itags": 0, "CP-SAT": 0, "tie": 0, "-": 0}
     for r in records:
@@ -158,12 +175,12 @@ def table(records):
         lines.append(
             f"| {r['instance']} | {cell(r['itags_makespan'], r['itags_verified'])} | "
             f"{cell(r['itags_bound'])} | {cell(r['cpsat_makespan'], r['cpsat_verified'])} | "
-            f"{cell(r['cpsat_bound'])} | {r['cpsat_status']} | {w} | {ratio} |"
+            f"{cell(r['cpsat_bound'])} | {r['cpsat_status']} | {w} | {ratio} | {cpu_cell(r)} |"
         )
     median = f"{statistics.median(ratios):.3f}" if ratios else "-"
     lines.append(
         f"| **summary** ({len(records)}) | | | | | | itags {wins['itags']}, CP-SAT {wins['CP-SAT']}, "
-        f"tie {wins['tie']} | median {median} |"
+        f"tie {wins['tie']} | median {median} | |"
     )
     return "\n".join(lines)
 
