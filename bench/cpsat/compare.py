@@ -115,7 +115,8 @@ def one_method(itags, name, cmd, problem, solution):
 
 def compare_one(args, itags, problem, budget, out_dir):
     """Both methods on one problem at one budget: a result record."""
-    stem = f"{Path(problem).stem}-b{budget:g}"
+    # The folder's name too: sets generated apart share file names.
+    stem = f"{Path(problem).parent.name}-{Path(problem).stem}-b{budget:g}"
     s_itags = out_dir / f"{stem}.itags.json"
     s_cpsat = out_dir / f"{stem}.cpsat.json"
     record = {"instance": Path(problem).stem, "size": size_label(problem), "budget": budget}
@@ -244,8 +245,13 @@ def main(argv=None):
                       f"CP-SAT {cell(r['cpsat_makespan'], r['cpsat_verified'])}: {winner(r)}", file=sys.stderr)
     print(f"raw results: {results}", file=sys.stderr)
     print(report(records))
-    invalid = sum(not r["itags_verified"] or not r["cpsat_verified"] for r in records)
-    return 1 if invalid else 0
+    return 1 if any(invalid(r, m) for r in records for m in ("itags", "cpsat")) else 0
+
+
+def invalid(r, method):
+    """Whether `method` gave an answer that `itags verify` rejected (no
+    answer at all, a limit, is not invalid)."""
+    return r[f"{method}_makespan"] is not None and not r[f"{method}_verified"]
 
 
 if __name__ == "__main__":

@@ -371,8 +371,6 @@ def reachable(problem):
 
 def add_tasks(cp, problem, cands, tm):
     """Start, end and size of every task; members' execution times."""
-    from ortools.sat.python import cp_model  # noqa: F401 (import checked in main)
-
     h = tm.horizon
     start, end, size, x = [], [], [], {}
     for t, task in enumerate(problem.tasks):
@@ -520,7 +518,8 @@ def read_answer(problem, model, solver):
     """The allocation (task -> robots in problem order) and the task order
     (by the integer start, then end, then precedence rank)."""
     coalition = [
-        [r for r in range(len(problem.robots)) if (r, t) in model.x and solver.boolean_value(model.x[(r, t)])]
+        [r for r in range(len(problem.robots))
+         if (r, t) in model.x and solver.boolean_value(model.x[(r, t)])]
         for t in range(len(problem.tasks))
     ]
     rank = topo_rank(problem)
