@@ -17,3 +17,8 @@ export ITAGS_BIN="$target/debug/itags"
 # package, not a folder of the source tree.
 cd /tmp
 "$venv/bin/python" -m pytest -q "$OLDPWD/crates/itags-py/tests"
+# The CP-SAT benchmark's model (issue 23): its answers pass `itags verify`
+# and its proven optima equal `itags solve --algorithm exact`'s. ortools
+# comes from PyPI, into the same venv.
+"$venv/bin/python" -m pip install --quiet -r "$OLDPWD/bench/cpsat/requirements.txt"
+ITAGS="$ITAGS_BIN" "$venv/bin/python" -m pytest -q "$OLDPWD/bench/cpsat"
