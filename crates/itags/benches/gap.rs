@@ -1,20 +1,27 @@
 //! The optimality-gap benchmark (issue 13): on generated instances of the
 //! published benchmark form (`mrta`: 3 robots with 0/1 skills, 8 tasks, a
 //! return depot), the exact solver's optimum against ITAGS alone and ITAGS
-//! with `--improve`. Prints one Markdown table.
+//! with `--improve`, and the lower bound (`stats.lower_bound`,
+//! [`itags::schedule::lower_bound`]) against the optimum. Prints one
+//! Markdown table and the bound's ratios.
 //!
 //! ```text
-//! cargo bench -p itags --bench gap -- [--count N] [--improve SECONDS] [--alpha A]
+//! cargo bench -p itags --bench gap -- [--count N] [--improve SECONDS] [--alpha A] [--bound-only]
+//!                                   [--precedence N] [--no-return-depot]
 //! ```
 //!
-//! Defaults: 100 instances (seeds 0 to 99), `--improve 1`, alpha 0.5. Every
-//! solution is verified; the bench exits non-zero if one fails, or if the
-//! exact solver does not prove an optimum within its 60 s limit.
+//! Defaults: 100 instances (seeds 0 to 99), `--improve 1`, alpha 0.5.
+//! `--bound-only` skips the ITAGS runs (the bound against the optimum
+//! alone). `--precedence` and `--no-return-depot` change the instances
+//! (defaults: 1 precedence pair, a return depot). Every solution is verified; the bench exits non-zero if one
+//! fails, if the exact solver does not prove an optimum within its 60 s
+//! limit, or if a bound is above the optimum.
 
 use std::process::ExitCode;
 use std::time::Duration;
 
 use itags::domain::mrta::Mrta;
+use itags::schedule::lower_bound;
 use itags::stats::median;
 use itags::{verify, Algorithm, Problem, SolveOptions, Solver, Status};
 
@@ -23,6 +30,9 @@ struct Args {
     improve: f64,
     alpha: f64,
     bench: bool,
+    bound_only: bool,
+    precedence: usize,
+    return_depot: bool,
 }
 
 fn parse_args() -> Result<Args, String> {
@@ -31,12 +41,22 @@ fn parse_args() -> Result<Args, String> {
         improve: 1.0,
         alpha: 0.5,
         bench: false,
+        bound_only: false,
+        precedence: 1,
+        return_depot: true,
     };
     let mut args = std::env::args().skip(1);
     while let Some(arg) = args.next() {
         let mut value = |name: &str| args.next().ok_or(format!("{name} needs a value"));
         match arg.as_str() {
             "--bench" => a.bench = true,
+            "--bound-only" => a.bound_only = true,
+            "--no-return-depot" => a.return_depot = false,
+            "--precedence" => {
+                a.precedence = value("--precedence")?
+                    .parse()
+                    .map_err(|e| format!("--precedence: {e}"))?
+            }
             "--count" => {
                 a.count = value("--count")?
                     .parse()
@@ -94,11 +114,13 @@ fn main() -> ExitCode {
         return ExitCode::SUCCESS; // `cargo test --benches`: nothing to time
     }
     let generator = Mrta {
-        return_depot: true,
+        return_depot: args.return_depot,
+        precedence: args.precedence,
         ..Mrta::default()
     };
     let (mut plain, mut improved) = (Gaps::default(), Gaps::default());
     let mut exact_seconds = Vec::new();
+    let mut ratios = Vec::new();
     let mut failed = false;
     for seed in 0..args.count {
         let (problem, _) = Problem::from_file(&generator.generate(seed), None).expect("valid");
@@ -124,6 +146,15 @@ fn main() -> ExitCode {
         }
         exact_seconds.push(exact.stats.seconds);
         let optimum = exact.solution.makespan.unwrap_or(f64::NAN);
+        let bound = lower_bound(&problem);
+        if bound > optimum * (1.0 + 1e-9) {
+            eprintln!("gap: seed {seed}: lower bound {bound} above the optimum {optimum}");
+            failed = true;
+        }
+        ratios.push(bound / optimum);
+        if args.bound_only {
+            continue;
+        }
         for (gaps, improve) in [(&mut plain, None), (&mut improved, Some(args.improve))] {
             let (o, ok) = run(SolveOptions {
                 improve: improve.map(Duration::from_secs_f64),
@@ -139,17 +170,30 @@ fn main() -> ExitCode {
         }
     }
     println!(
-        "mrta, 3 robots x 8 tasks, return depot, {} instances, alpha {}; exact: median {:.3} s, slowest {:.3} s",
+        "mrta, 3 robots x 8 tasks, {} precedence pairs{}, {} instances, alpha {}; exact: median {:.3} s, slowest {:.3} s",
+        args.precedence,
+        if args.return_depot { ", return depot" } else { "" },
         args.count,
         args.alpha,
         median(exact_seconds.clone()),
         exact_seconds.iter().copied().fold(0.0, f64::max)
     );
     println!();
-    println!("| | mean gap | median gap | worst gap | optimal |");
-    println!("|---|---|---|---|---|");
-    println!("{}", plain.row("ITAGS"));
-    println!("{}", improved.row(&format!("--improve {}", args.improve)));
+    if !args.bound_only {
+        println!("| | mean gap | median gap | worst gap | optimal |");
+        println!("|---|---|---|---|---|");
+        println!("{}", plain.row("ITAGS"));
+        println!("{}", improved.row(&format!("--improve {}", args.improve)));
+        println!();
+    }
+    println!(
+        "lower bound / optimum: mean {:.3}, median {:.3}, worst {:.3}, best {:.6}, {} instances",
+        ratios.iter().sum::<f64>() / ratios.len().max(1) as f64,
+        median(ratios.clone()),
+        ratios.iter().copied().fold(f64::INFINITY, f64::min),
+        ratios.iter().copied().fold(0.0, f64::max),
+        ratios.len()
+    );
     if failed {
         ExitCode::FAILURE
     } else {

@@ -448,28 +448,32 @@ fn lower_bound_by_hand() {
         "precedence": [["A", "B"]],
     });
     let (p, _) = Problem::parse(&v.to_string(), None).unwrap();
-    // A: r1 can be there at 10, so A ends at 15 at the earliest. B: r1
-    // reaches (20, 0) from its start at 20 at the earliest (r2 at 5), then
-    // moving to (20, 10) takes r1 10 s (r2 5 s): 20 + 1 + 10 = 31.
-    assert_eq!(itags::schedule::lower_bound(&p), 31.0);
-    // The optimum: r1 goes on from A, so B starts at 25 and ends at 36.
+    // The critical path: A: r1 can be there at 10, so A ends at 15 at the
+    // earliest. B: r1 reaches (20, 0) from its start at 20 at the earliest
+    // (r2 at 5), then moving to (20, 10) takes r1 10 s (r2 5 s):
+    // 20 + 1 + 10 = 31. The workload bound: r1 alone has a, so it does A
+    // and B, B last (A before B): 10 to A, 5 at A, 10 from A's end to B,
+    // B's 1 s and 10 s of moving: 36, the optimum (r1 goes on from A, so B
+    // starts at 25 and ends at 36).
+    let bound = itags::schedule::lower_bound(&p);
+    assert!((bound - 36.0).abs() <= 36.0 * 1e-9, "{bound}");
     let outcome = itags::solve(&p, itags::SolveOptions::default());
     assert_eq!(outcome.solution.makespan, Some(36.0));
-    assert_eq!(outcome.stats.lower_bound, 31.0);
-    assert_eq!(outcome.solution.stats["lower_bound"], 31.0);
+    assert_eq!(outcome.stats.lower_bound, bound);
+    assert_eq!(outcome.solution.stats["lower_bound"], bound);
     // A baseline's answer carries it too.
     let options = itags::SolveOptions {
         algorithm: itags::Algorithm::Cfla2,
         ..itags::SolveOptions::default()
     };
     let outcome = itags::solve(&p, options);
-    assert_eq!(outcome.solution.stats["lower_bound"], 31.0);
+    assert_eq!(outcome.solution.stats["lower_bound"], bound);
     assert!(outcome.solution.makespan.unwrap() >= 36.0);
 }
 
 /// An allocation's lower bound is at most the makespan of every order of
 /// it and of every allocation with more robots, and at least the
-/// problem's bound (equal for the empty allocation): on random problems.
+/// problem's bound: on random problems.
 #[test]
 fn allocation_lower_bounds_on_random_instances() {
     let (mut checked, mut above) = (0, 0);
@@ -479,7 +483,7 @@ fn allocation_lower_bounds_on_random_instances() {
         let s = Scheduler::new(&p, &motion, TabuParams::default());
         let global = itags::schedule::lower_bound(&p);
         let empty = Allocation::for_problem(&p);
-        assert_eq!(s.prepare(&empty).unwrap().lower_bound(), global);
+        assert!(s.prepare(&empty).unwrap().lower_bound() >= global);
         let a = random_allocation(&p, seed);
         let Ok(prepared) = s.prepare(&a) else {
             continue;

@@ -2,12 +2,13 @@
 //! the allocation, the order and the planner: the gap every answer reports.
 
 use super::instance::View;
+use super::workload::{workload_bound, Effort};
 use super::Prepared;
 use crate::problem::traits::{trait_unmet, unmet};
 use crate::problem::{PointId, Problem, RobotId, TaskId};
 
-/// A sound lower bound on the optimal makespan of `problem`: the larger of
-/// two.
+/// A sound lower bound on the optimal makespan of `problem`: the largest
+/// of three.
 ///
 /// The precedence critical path where each task takes its duration plus
 /// the least time any coalition that can meet it needs to go from its
@@ -19,9 +20,20 @@ use crate::problem::{PointId, Problem, RobotId, TaskId};
 /// by the triangle inequality). Straight lines keep the bound free of
 /// motion queries, so it costs O(tasks x robots x traits) on any map.
 ///
-/// And the busiest robot's work: the tasks that need a trait keep robots
+/// The busiest robot's work: the tasks that need a trait keep robots
 /// with it busy (at least as many as it takes to bring the amount needed)
 /// for their durations, and some robot does at least its share.
+///
+/// And the workload bound (`workload.rs`): every robot's route, its tasks'
+/// execution times plus the straight-line travel into each from its start
+/// or another task it attends, ends by the makespan; a Lagrangian
+/// relaxation over robot weights and the routes' ways out, with each
+/// task's cheapest coalition that meets its traits, bounds the least
+/// busiest route of any allocation. It holds for every planner (paths are
+/// never shorter than straight lines) and costs O(tasks^2 x species +
+/// tasks x robots) plus a search of bounded effort (20 million robot-task
+/// terms; the routes' ways out only when robots x tasks^2 is at most
+/// 200,000).
 ///
 /// ```
 /// use itags::schedule::lower_bound;
@@ -32,16 +44,21 @@ use crate::problem::{PointId, Problem, RobotId, TaskId};
 /// ```
 pub fn lower_bound(problem: &Problem) -> f64 {
     let y = problem.desired_traits();
-    let path = critical_path(problem, |t| {
-        let (mut release, mut moving) = (0.0f64, 0.0f64);
-        for u in (0..problem.traits().len()).filter(|&u| y.get(t, u) > 0.0) {
-            let (arrive, go) = fastest(problem, t, u, |_| true);
-            release = release.max(arrive);
-            moving = moving.max(go);
-        }
-        (release, problem.tasks()[t].duration + moving)
-    });
-    path.max(load_bound(problem))
+    let times: Vec<(f64, f64)> = (0..problem.tasks().len())
+        .map(|t| {
+            let (mut release, mut moving) = (0.0f64, 0.0f64);
+            for u in (0..problem.traits().len()).filter(|&u| y.get(t, u) > 0.0) {
+                let (arrive, go) = fastest(problem, t, u, |_| true);
+                release = release.max(arrive);
+                moving = moving.max(go);
+            }
+            (release, problem.tasks()[t].duration + moving)
+        })
+        .collect();
+    let path = critical_path(problem, |t| times[t]);
+    let exec: Vec<f64> = times.iter().map(|&(_, e)| e).collect();
+    let work = workload_bound(problem, |_| &[], &exec, Effort::Problem);
+    path.max(load_bound(problem)).max(work)
 }
 
 /// The busiest robot's work: for each trait, the tasks that need it keep
@@ -90,29 +107,41 @@ impl Prepared<'_, '_> {
     /// allocation that adds robots to it, under any task order: as
     /// [`lower_bound`], with each task's execution time at least its
     /// coalition's, every member's direct travel from its start to it, and
-    /// the fastest robot with each trait still unmet. Sound when travel
-    /// times obey the triangle inequality (shortest paths).
+    /// the fastest robot with each trait still unmet; and the workload
+    /// bound with the members on their tasks (it reads straight lines
+    /// only, so it holds for every planner), searched with less effort than
+    /// [`lower_bound`]'s; and never below [`lower_bound`] itself (computed
+    /// once per scheduler), which bounds every allocation. The critical
+    /// path is sound when travel times obey the triangle inequality
+    /// (shortest paths).
     pub fn lower_bound(&self) -> f64 {
         let inst = &self.0;
         let problem = inst.s.problem;
-        critical_path(problem, |t| {
-            let members = inst.members(t);
-            let mut release = members
-                .iter()
-                .filter_map(|&r| inst.leg(r, None, t).ok())
-                .fold(0.0f64, f64::max);
-            let mut exec = inst.exec(t);
-            let coalition = members.iter().map(|&r| RobotId::from(r));
-            for u in 0..problem.traits().len() {
-                if trait_unmet(problem, TaskId::from(t), coalition.clone(), u) > 0.0 {
-                    let (arrive, go) = fastest(problem, t, u, |r| !members.contains(&r));
-                    release = release.max(arrive);
-                    exec = exec.max(problem.tasks()[t].duration + go);
+        let times: Vec<(f64, f64)> = (0..problem.tasks().len())
+            .map(|t| {
+                let members = inst.members(t);
+                let mut release = members
+                    .iter()
+                    .filter_map(|&r| inst.leg(r, None, t).ok())
+                    .fold(0.0f64, f64::max);
+                let mut exec = inst.exec(t);
+                let coalition = members.iter().map(|&r| RobotId::from(r));
+                for u in 0..problem.traits().len() {
+                    if trait_unmet(problem, TaskId::from(t), coalition.clone(), u) > 0.0 {
+                        let (arrive, go) = fastest(problem, t, u, |r| !members.contains(&r));
+                        release = release.max(arrive);
+                        exec = exec.max(problem.tasks()[t].duration + go);
+                    }
                 }
-            }
-            (release, exec)
-        })
-        .max(load_bound(problem))
+                (release, exec)
+            })
+            .collect();
+        let path = critical_path(problem, |t| times[t]);
+        let exec: Vec<f64> = times.iter().map(|&(_, e)| e).collect();
+        let work = workload_bound(problem, |t| inst.members(t), &exec, Effort::Node);
+        path.max(load_bound(problem))
+            .max(work)
+            .max(inst.s.problem_bound())
     }
 }
 

@@ -35,6 +35,7 @@ mod instance;
 mod pass;
 pub mod solution;
 mod tabu;
+mod workload;
 
 // Public only for the integration tests (tests/schedule.rs), not API.
 #[doc(hidden)]
@@ -43,6 +44,7 @@ pub use tabu::optimal_makespan;
 pub use bound::lower_bound;
 pub use estimate::Estimator;
 use instance::Instance;
+use std::sync::OnceLock;
 use std::time::Instant;
 
 use crate::motion::{Motion, MotionError};
@@ -114,11 +116,14 @@ pub struct Schedule {
 }
 
 /// The scheduler of one problem: shares the motion layer, keeps no state
-/// between calls, so one scheduler serves many threads.
+/// between calls (but the problem's lower bound, computed once on first
+/// use), so one scheduler serves many threads.
 pub struct Scheduler<'a> {
     problem: &'a Problem,
     motion: &'a Motion,
     params: TabuParams,
+    /// [`lower_bound`] of the problem, for [`Prepared::lower_bound`].
+    bound: OnceLock<f64>,
     /// Mutex partners of each task.
     mutex: Vec<Vec<usize>>,
     /// When tabu searches stop improving (see [`Scheduler::with_deadline`]).
@@ -137,6 +142,7 @@ impl<'a> Scheduler<'a> {
             problem,
             motion,
             params,
+            bound: OnceLock::new(),
             mutex,
             deadline: Deadline::default(),
         }
@@ -167,6 +173,11 @@ impl<'a> Scheduler<'a> {
     /// The problem this scheduler serves.
     pub fn problem(&self) -> &Problem {
         self.problem
+    }
+
+    /// [`lower_bound`] of the problem, computed on first use.
+    fn problem_bound(&self) -> f64 {
+        *self.bound.get_or_init(|| lower_bound(self.problem))
     }
 
     /// An allocation made ready for many evaluations: children derived from

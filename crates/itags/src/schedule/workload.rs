@@ -1,0 +1,584 @@
+//! The workload bound: no robot's route ends after the makespan, and every
+//! task must be covered by robots that have its traits.
+//!
+//! **Routes.** Robot r that attends the tasks S, in the order t1, ..., tk
+//! (a task order settles every robot's sequence, so they do not overlap),
+//! ends t_k no earlier than the sum over S of its execution time (the
+//! duration plus at least r's own straight line from `from` to `to`, and at
+//! least the slowest path any coalition able to meet the task needs) and of
+//! the travel into each task, from its start for t1 and from the `to` of
+//! t_(i-1) for the others, never shorter than the straight line. So the
+//! makespan is at least that sum for every robot. Two facts shrink the
+//! choices: t_(i-1) is never a task that t_i must precede; and a robot that
+//! brings nothing a task requires can be taken off it (and off its route:
+//! by the triangle inequality of straight lines the route only gets
+//! shorter), so each robot's route may be taken to hold only tasks where it
+//! is useful (or, for an allocation, a member).
+//!
+//! **Relaxation.** Write x_rt = 1 when r attends t and z_r(i, t) = 1 when r
+//! goes from i (its start or a task) to t; each attended task has one way
+//! in, and each task at most one way out (none unless attended), the start
+//! at most one. For weights lambda >= 0 summing to 1 and multipliers
+//! mu >= 0 on the ways out, the makespan of any solution is at least
+//!
+//! sum_r lambda_r load_r + sum_(r, i) mu_ri (out_ri - x_ri)   (out_r,start - 1 for the start)
+//!
+//! since the load is at most the makespan and each bracket is at most 0.
+//! This equals the sum over tasks of sum over the coalition of
+//! w_rt = lambda_r exec_rt - mu_rt + (lambda_r travel_r(i, t) + mu_ri) for
+//! the way in i, minus sum_r mu_r,start; each w_rt is at least its least
+//! value over the ways in that could be r's, and the coalition's sum at
+//! least the cheapest coalition that meets the task ([`Cover`]). So the
+//! bound is a Lagrangian relaxation: sound for every lambda and mu, the
+//! best value found by its search (exponentiated gradient on lambda,
+//! projected subgradient on mu) is taken, and no proof of convergence is
+//! needed. With mu = 0 the travel into a task is simply the least over
+//! its possible ways in; with mu the ways in must come from tasks the
+//! robot attends, once each (the assignment relaxation of its route).
+
+use crate::problem::traits::TRAIT_TOLERANCE;
+use crate::problem::Problem;
+
+/// At most this many traits of a task are covered exactly, by a set-cover
+/// DP over their subsets (2^5 states); any more are bounded one at a time.
+const EXACT_TRAITS: usize = 5;
+/// How much work the search may do.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) enum Effort {
+    /// Once per solve: at most 2 million robot-task terms over its rounds.
+    Problem,
+    /// Once per search node: at most 200,000.
+    Node,
+}
+
+impl Effort {
+    fn budget(self) -> usize {
+        match self {
+            Effort::Problem => 2_000_000,
+            Effort::Node => 200_000,
+        }
+    }
+}
+/// Rounds of the search, at most and at least (size permitting).
+const MAX_ROUNDS: usize = 400;
+const MIN_ROUNDS: usize = 8;
+/// The relative margin taken off the bound for rounding.
+const ROUNDING: f64 = 1e-12;
+/// The multipliers on the ways out are searched only when robots x tasks^2
+/// is at most this (each round then reads every way in of every robot).
+const ROUTE_LIMIT: usize = 200_000;
+
+/// The workload bound (module documentation) when each task `t` already
+/// has the robots `members(t)` (every allocation that adds robots to them
+/// is bounded) and executes for at least `exec[t]`, searching with
+/// `effort`.
+pub(super) fn workload_bound<'m>(
+    problem: &Problem,
+    members: impl Fn(usize) -> &'m [usize],
+    exec: &[f64],
+    effort: Effort,
+) -> f64 {
+    if problem.robots().is_empty() || problem.tasks().is_empty() {
+        return 0.0;
+    }
+    // Rounding in the sums may put the value a hair above the exact
+    // relaxation's: a margin far above any rounding error keeps it sound.
+    Workload::new(problem, members, exec).search(effort.budget()) * (1.0 - ROUNDING)
+}
+
+/// Robot r's travel into a task from its start (`None`) or a task.
+type Way = Option<u32>;
+
+/// What the search reads: per (task, robot), at `t * R + r`.
+struct Workload {
+    robots: usize,
+    /// Execution time.
+    exec: Vec<f64>,
+    /// Travel from the robot's start.
+    start: Vec<f64>,
+    /// The least travel in over every possible way in (start included).
+    entry: Vec<f64>,
+    /// Every possible way in from a task, with its travel time: only when
+    /// robots x tasks^2 is at most [`ROUTE_LIMIT`].
+    ways: Option<Vec<Vec<(u32, f64)>>>,
+    covers: Vec<Cover>,
+}
+
+impl Workload {
+    fn new<'m>(problem: &Problem, members: impl Fn(usize) -> &'m [usize], exec: &[f64]) -> Self {
+        let (tasks, robots) = (problem.tasks(), problem.robots());
+        let (n, m) = (tasks.len(), robots.len());
+        let net = problem.network();
+        let attends = attendance(problem, &members);
+        let near = nearest(problem, &attends);
+        let gap = |a: usize, b: usize| {
+            problem
+                .point(tasks[a].to.point)
+                .distance(problem.point(tasks[b].from.point))
+        };
+        let mut ways = (m * n * n <= ROUTE_LIMIT).then(|| vec![Vec::new(); n * m]);
+        let (mut exec_rt, mut start, mut entry) =
+            (vec![0.0; n * m], vec![0.0; n * m], vec![0.0; n * m]);
+        for (r, robot) in robots.iter().enumerate() {
+            let speed = problem.species()[robot.species.index()].speed;
+            for (t, task) in tasks.iter().enumerate() {
+                let (from, to) = (problem.point(task.from.point), problem.point(task.to.point));
+                let k = t * m + r;
+                exec_rt[k] = exec[t].max(task.duration + from.distance(to) / speed);
+                start[k] = problem.point(robot.at.point).distance(from) / speed;
+                entry[k] = start[k].min(near[r][t] / speed);
+                if let Some(ways) = ways.as_mut() {
+                    ways[k] = (0..n)
+                        .filter(|&o| o != t && attends[r][o] && !net.precedes(t, o))
+                        .map(|o| (o as u32, gap(o, t) / speed))
+                        .collect();
+                }
+            }
+        }
+        Workload {
+            robots: m,
+            exec: exec_rt,
+            start,
+            entry,
+            ways,
+            covers: (0..n).map(|t| Cover::new(problem, t, members(t))).collect(),
+        }
+    }
+
+    /// The best value of the relaxation found (module documentation):
+    /// first with mu = 0, then, when the size allows, with mu as well.
+    fn search(&self, budget: usize) -> f64 {
+        let terms: usize = self
+            .covers
+            .iter()
+            .map(|c| c.robots.len())
+            .sum::<usize>()
+            .max(1);
+        let rounds = (budget / terms).clamp(MIN_ROUNDS, MAX_ROUNDS);
+        let mut state = State::new(self.robots, self.covers.len());
+        for round in 0..rounds {
+            let value = self.round(&mut state, false);
+            state.step_lambda(round);
+            if state.settled(value, round) {
+                break;
+            }
+        }
+        if let Some(ways) = &self.ways {
+            let per_round: usize = ways.iter().map(Vec::len).sum::<usize>() + terms;
+            let more = (budget / per_round.max(1)).clamp(MIN_ROUNDS, MAX_ROUNDS);
+            for round in 0..more {
+                self.round(&mut state, true);
+                state.step_lambda(round);
+                state.step_mu(round);
+            }
+        }
+        state.best
+    }
+
+    /// One evaluation of the relaxation at the state's multipliers: its
+    /// value, and the loads and ways out of the coalitions chosen.
+    fn round(&self, s: &mut State, routes: bool) -> f64 {
+        let m = self.robots;
+        s.load.iter_mut().for_each(|l| *l = 0.0);
+        s.out.iter_mut().for_each(|o| *o = 0.0);
+        s.attend.iter_mut().for_each(|a| *a = 0.0);
+        let mut value = -(0..m).map(|r| s.mu[r * s.stride]).sum::<f64>();
+        for (t, cover) in self.covers.iter().enumerate() {
+            for &r in &cover.robots {
+                let k = t * m + r;
+                let (travel, way) = if routes {
+                    self.way_in(s, r, k)
+                } else {
+                    (self.entry[k], None)
+                };
+                let mu_in = way.map_or(s.mu[r * s.stride], |o| s.mu[r * s.stride + 1 + o as usize]);
+                let mu_own = s.mu[r * s.stride + 1 + t];
+                s.weight[r] = s.lambda[r] * (self.exec[k] + travel) + mu_in - mu_own;
+                s.trip[r] = (self.exec[k] + travel, way);
+            }
+            value += cover.cheapest(&s.weight, &mut s.scratch);
+            for &(r, x) in &s.scratch.picks {
+                s.load[r] += s.trip[r].0 * x;
+                s.attend[r * s.stride + 1 + t] += x;
+                let way = s.trip[r].1.map_or(0, |o| 1 + o as usize);
+                s.out[r * s.stride + way] += x;
+            }
+        }
+        s.best = s.best.max(value);
+        value
+    }
+
+    /// Robot r's cheapest way into the task at index `k` under the state's
+    /// multipliers: its travel time and where from.
+    fn way_in(&self, s: &State, r: usize, k: usize) -> (f64, Way) {
+        let (lambda, base) = (s.lambda[r], r * s.stride);
+        let mut best = (lambda * self.start[k] + s.mu[base], self.start[k], None);
+        for &(o, time) in &self.ways.as_ref().expect("routes")[k] {
+            let v = lambda * time + s.mu[base + 1 + o as usize];
+            if v < best.0 {
+                best = (v, time, Some(o));
+            }
+        }
+        (best.1, best.2)
+    }
+}
+
+/// Whether robot r may attend task t on a route (module documentation):
+/// it is a member, or brings something t requires; `[r][t]`.
+fn attendance<'m>(problem: &Problem, members: &impl Fn(usize) -> &'m [usize]) -> Vec<Vec<bool>> {
+    let (y, q) = (problem.desired_traits(), problem.robot_traits());
+    let (n, m) = (problem.tasks().len(), problem.robots().len());
+    let mut attends = vec![vec![false; n]; m];
+    for t in 0..n {
+        let needs: Vec<usize> = (0..problem.traits().len())
+            .filter(|&u| y.get(t, u) > 0.0)
+            .collect();
+        for (r, row) in attends.iter_mut().enumerate() {
+            row[t] = needs.iter().any(|&u| q.get(r, u) > 0.0);
+        }
+        for &r in members(t) {
+            attends[r][t] = true;
+        }
+    }
+    attends
+}
+
+/// Distance evaluations [`nearest`] may spend on robots' own ways in.
+const NEAREST_BUDGET: usize = 40_000_000;
+
+/// For each robot and task, the straight-line distance into the task's
+/// `from` from the nearest `to` of a task the robot may attend that may
+/// come before it (not one it must precede); infinite when there is none.
+/// Robots that may attend the same tasks share the answer; past
+/// [`NEAREST_BUDGET`], the rest take the nearest over every task (fewer
+/// exclusions, so no larger: still sound).
+fn nearest(problem: &Problem, attends: &[Vec<bool>]) -> Vec<std::rc::Rc<Vec<f64>>> {
+    let (tasks, net) = (problem.tasks(), problem.network());
+    let n = tasks.len();
+    let ends: Vec<_> = tasks.iter().map(|k| problem.point(k.to.point)).collect();
+    let near = |may: &dyn Fn(usize) -> bool| -> std::rc::Rc<Vec<f64>> {
+        let near = (0..n).map(|t| {
+            let from = problem.point(tasks[t].from.point);
+            (0..n)
+                .filter(|&o| o != t && may(o) && !net.precedes(t, o))
+                .map(|o| ends[o].distance(from))
+                .fold(f64::INFINITY, f64::min)
+        });
+        std::rc::Rc::new(near.collect())
+    };
+    let any = near(&|_| true);
+    let mut shared: std::collections::BTreeMap<&[bool], std::rc::Rc<Vec<f64>>> = Default::default();
+    let mut spent = n * n;
+    attends
+        .iter()
+        .map(|row| match shared.get(&row[..]) {
+            Some(v) => v.clone(),
+            None if spent + n * n > NEAREST_BUDGET => any.clone(),
+            None => {
+                spent += n * n;
+                let v = near(&|o| row[o]);
+                shared.insert(&row[..], v.clone());
+                v
+            }
+        })
+        .collect()
+}
+
+/// The multipliers and what the last round chose.
+struct State {
+    lambda: Vec<f64>,
+    /// Per robot, the start's then each task's multiplier (`stride` each).
+    mu: Vec<f64>,
+    stride: usize,
+    load: Vec<f64>,
+    /// Ways out used, as `mu`; and attendance, as `mu` (start unused).
+    out: Vec<f64>,
+    attend: Vec<f64>,
+    weight: Vec<f64>,
+    trip: Vec<(f64, Way)>,
+    scratch: Scratch,
+    best: f64,
+    /// The loads summed over the rounds with mu = 0.
+    loads: Vec<f64>,
+}
+
+impl State {
+    fn new(robots: usize, tasks: usize) -> State {
+        let stride = tasks + 1;
+        State {
+            lambda: vec![1.0 / robots as f64; robots],
+            mu: vec![0.0; robots * stride],
+            stride,
+            load: vec![0.0; robots],
+            out: vec![0.0; robots * stride],
+            attend: vec![0.0; robots * stride],
+            weight: vec![0.0; robots],
+            trip: vec![(0.0, None); robots],
+            scratch: Scratch::default(),
+            best: 0.0,
+            loads: vec![0.0; robots],
+        }
+    }
+
+    /// Whether the rounds with mu = 0 may stop: the averaged choices are a
+    /// fractional allocation whose busiest robot bounds every lambda's
+    /// value from above, and the best value is within 1e-6 of it.
+    fn settled(&mut self, _value: f64, round: usize) -> bool {
+        let mut upper = 0.0f64;
+        for (sum, &l) in self.loads.iter_mut().zip(&self.load) {
+            *sum += l;
+            upper = upper.max(*sum / (round + 1) as f64);
+        }
+        self.best >= upper * (1.0 - 1e-6)
+    }
+
+    /// Exponentiated gradient on lambda: more weight on the busiest robots.
+    fn step_lambda(&mut self, round: usize) {
+        let top = self.load.iter().copied().fold(0.0f64, f64::max);
+        if top <= 0.0 {
+            return;
+        }
+        let step = 1.0 / ((round + 1) as f64).sqrt();
+        for (l, &g) in self.lambda.iter_mut().zip(&self.load) {
+            *l *= (step * (g / top - 1.0)).exp();
+        }
+        let sum: f64 = self.lambda.iter().sum();
+        self.lambda.iter_mut().for_each(|l| *l /= sum);
+    }
+
+    /// Projected subgradient on mu: up where a way out is used more often
+    /// than its task is attended (or the start more than once).
+    fn step_mu(&mut self, round: usize) {
+        let scale = self.best / self.lambda.len().max(1) as f64 / self.stride as f64;
+        let step = 0.5 * scale / ((round + 1) as f64).sqrt();
+        for r in 0..self.lambda.len() {
+            for i in 0..self.stride {
+                let k = r * self.stride + i;
+                let have = if i == 0 { 1.0 } else { self.attend[k] };
+                self.mu[k] = (self.mu[k] + step * (self.out[k] - have)).max(0.0);
+            }
+        }
+    }
+}
+
+/// Buffers reused across tasks and rounds; `picks` holds the robots the
+/// last [`Cover::cheapest`] chose, with their shares.
+#[derive(Default)]
+struct Scratch {
+    picks: Vec<(usize, f64)>,
+    order: Vec<(f64, usize, f64)>,
+    cheapest: Vec<(f64, usize)>,
+    best: Vec<(f64, u32)>,
+}
+
+/// One task's covering problem: who its coalition must hold, and what the
+/// robots that may join must bring.
+#[derive(Debug)]
+struct Cover {
+    /// Robots in every coalition that completes it: its members, and
+    /// robots without which a trait would stay unmet.
+    fixed: Vec<usize>,
+    /// The others that bring something it still needs.
+    may: Vec<usize>,
+    /// `fixed` and `may`.
+    robots: Vec<usize>,
+    /// The exactly covered traits (at most [`EXACT_TRAITS`]): each robot
+    /// that brings any of them, with the set (bit i: the i-th) it meets
+    /// alone. Every robot that brings one of them meets it alone.
+    sets: Vec<(usize, u32)>,
+    /// Bits of the exactly covered traits.
+    bits: u32,
+    /// The other unmet traits: the amount still needed, and what each robot
+    /// that may join brings of it (at most that amount).
+    sums: Vec<(f64, Vec<(usize, f64)>)>,
+}
+
+impl Cover {
+    /// Task `t`'s covering problem when `members` are on it.
+    fn new(problem: &Problem, t: usize, members: &[usize]) -> Cover {
+        let (y, q) = (problem.desired_traits(), problem.robot_traits());
+        let robots = problem.robots().len();
+        let (mut fixed, mut on) = (Vec::new(), vec![false; robots]);
+        // What the coalition must still bring of each trait it needs: it
+        // meets trait u when it brings need * (1 - tolerance).
+        let mut short: Vec<(usize, f64)> = (0..problem.traits().len())
+            .filter(|&u| y.get(t, u) > 0.0)
+            .map(|u| (u, y.get(t, u) * (1.0 - TRAIT_TOLERANCE)))
+            .collect();
+        let add =
+            |r: usize, on: &mut [bool], fixed: &mut Vec<usize>, short: &mut [(usize, f64)]| {
+                if !on[r] {
+                    on[r] = true;
+                    fixed.push(r);
+                    short.iter_mut().for_each(|(u, need)| *need -= q.get(r, *u));
+                }
+            };
+        for &r in members {
+            add(r, &mut on, &mut fixed, &mut short);
+        }
+        // A robot is forced when the others cannot bring a trait without
+        // it (by a margin, so that rounding never forces one).
+        loop {
+            short.retain(|&(_, need)| need > 0.0);
+            let mut forced = Vec::new();
+            for &(u, need) in &short {
+                let may = (0..robots).filter(|&r| !on[r] && q.get(r, u) > 0.0);
+                let total: f64 = may.clone().map(|r| q.get(r, u)).sum();
+                forced.extend(may.filter(|&r| total - q.get(r, u) < need * (1.0 - 1e-9)));
+            }
+            if forced.is_empty() {
+                break;
+            }
+            for r in forced {
+                add(r, &mut on, &mut fixed, &mut short);
+            }
+        }
+        let (mut sets, mut slot, mut bits) = (Vec::new(), vec![usize::MAX; robots], 0u32);
+        let mut sums = Vec::new();
+        for &(u, need) in &short {
+            let brings: Vec<(usize, f64)> = (0..robots)
+                .filter(|&r| !on[r] && q.get(r, u) > 0.0)
+                .map(|r| (r, q.get(r, u).min(need)))
+                .collect();
+            if (bits as usize) < EXACT_TRAITS && brings.iter().all(|&(_, b)| b >= need) {
+                for &(r, _) in &brings {
+                    if slot[r] == usize::MAX {
+                        slot[r] = sets.len();
+                        sets.push((r, 0u32));
+                    }
+                    sets[slot[r]].1 |= 1 << bits;
+                }
+                bits += 1;
+            } else {
+                sums.push((need, brings));
+            }
+        }
+        let mut may: Vec<usize> = sets.iter().map(|s: &(usize, u32)| s.0).collect();
+        may.extend(
+            sums.iter()
+                .flat_map(|s: &(f64, Vec<(usize, f64)>)| s.1.iter().map(|b| b.0)),
+        );
+        may.sort_unstable();
+        may.dedup();
+        let robots = fixed.iter().chain(&may).copied().collect();
+        Cover {
+            fixed,
+            may,
+            robots,
+            sets,
+            bits,
+            sums,
+        }
+    }
+
+    /// A lower bound on the least sum of `w` over the coalitions that meet
+    /// the task: the fixed robots, every other robot of negative weight
+    /// (they can only help), and the larger of an exact set cover of the
+    /// exactly covered traits and the fractional cover of each other trait
+    /// alone, at weights max(w, 0). The chosen robots and shares go to
+    /// `s.picks`.
+    fn cheapest(&self, w: &[f64], s: &mut Scratch) -> f64 {
+        let mut value: f64 = self.fixed.iter().map(|&r| w[r]).sum();
+        let mut picks: Vec<(usize, f64)> = self.fixed.iter().map(|&r| (r, 1.0)).collect();
+        for &r in self.may.iter().filter(|&&r| w[r] < 0.0) {
+            value += w[r];
+            picks.push((r, 1.0));
+        }
+        let plus = |r: usize| w[r].max(0.0);
+        let (cover, chosen) = self.set_cover(&plus, s);
+        let mut best = (cover, None);
+        for (k, (need, brings)) in self.sums.iter().enumerate() {
+            let v = fractional(*need, brings, &plus, &mut s.order);
+            if v > best.0 {
+                best = (v, Some(k));
+            }
+        }
+        match best.1 {
+            None => picks.extend(chosen.into_iter().map(|r| (r, 1.0))),
+            Some(k) => {
+                let (need, brings) = &self.sums[k];
+                fractional(*need, brings, &plus, &mut s.order);
+                picks.extend(s.order.iter().map(|&(_, r, x)| (r, x)));
+            }
+        }
+        // A robot of negative weight picked again by the cover adds nothing.
+        picks.sort_by_key(|p| p.0);
+        picks.dedup_by_key(|p| p.0);
+        s.picks = picks;
+        value + best.0
+    }
+
+    /// The cheapest set of robots that meets every exactly covered trait,
+    /// and who they are: a DP over the subsets of those traits, with the
+    /// cheapest robot of each distinct set (two robots of one set are never
+    /// both needed).
+    fn set_cover(&self, w: &impl Fn(usize) -> f64, s: &mut Scratch) -> (f64, Vec<usize>) {
+        if self.bits == 0 {
+            return (0.0, Vec::new());
+        }
+        let full = (1u32 << self.bits) - 1;
+        s.cheapest.clear();
+        s.cheapest
+            .resize(full as usize + 1, (f64::INFINITY, usize::MAX));
+        for &(r, mask) in &self.sets {
+            if w(r) < s.cheapest[mask as usize].0 {
+                s.cheapest[mask as usize] = (w(r), r);
+            }
+        }
+        s.best.clear();
+        s.best.resize(full as usize + 1, (f64::INFINITY, 0));
+        s.best[0] = (0.0, 0);
+        for m in 1..=full {
+            for a in 1..=full {
+                let (cost, _) = s.cheapest[a as usize];
+                if a & m != 0 && cost.is_finite() {
+                    let v = cost + s.best[(m & !a) as usize].0;
+                    if v < s.best[m as usize].0 {
+                        s.best[m as usize] = (v, a);
+                    }
+                }
+            }
+        }
+        let (value, mut picks, mut m) = (s.best[full as usize].0, Vec::new(), full);
+        if !value.is_finite() {
+            return (0.0, Vec::new()); // cannot be met: any bound holds
+        }
+        while m != 0 {
+            let a = s.best[m as usize].1;
+            picks.push(s.cheapest[a as usize].1);
+            m &= !a;
+        }
+        (value, picks)
+    }
+}
+
+/// The fractional cover of one trait: the least `sum w_r x_r` with
+/// `sum brings_r x_r >= need`, `0 <= x <= 1`, the cheapest per unit first;
+/// `order` holds each chosen robot's share afterwards.
+fn fractional(
+    need: f64,
+    brings: &[(usize, f64)],
+    w: &impl Fn(usize) -> f64,
+    order: &mut Vec<(f64, usize, f64)>,
+) -> f64 {
+    order.clear();
+    order.extend(brings.iter().map(|&(r, b)| (w(r) / b, r, b)));
+    order.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let (mut left, mut value, mut used) = (need, 0.0, 0);
+    for item in order.iter_mut() {
+        if left <= 0.0 {
+            break;
+        }
+        let x = (left / item.2).min(1.0);
+        value += item.0 * item.2 * x;
+        left -= item.2 * x;
+        item.2 = x;
+        used += 1;
+    }
+    order.truncate(used);
+    if left > need * 1e-12 {
+        0.0 // cannot be met: any bound holds
+    } else {
+        value
+    }
+}
