@@ -17,8 +17,11 @@
 //! 300 s and 8 GiB (the search's own count of its bytes). "seconds" is the
 //! wall time of `solve` alone (motion planning included; generation,
 //! validation and verification not). `--evaluate` is the solver's (default
-//! its default); "evaluated" counts the children scheduled. The bench exits non-zero only when a
-//! run crashed or the verifier rejected a solution.
+//! its default); "evaluated" counts the children scheduled. "lower bound"
+//! is the problem's (`stats.lower_bound`) and "bound s" the seconds it
+//! takes, timed alone before the solve (which computes it again). The
+//! bench exits non-zero only when a run crashed or the verifier rejected a
+//! solution.
 
 use std::process::{Command, ExitCode};
 use std::time::{Duration, Instant};
@@ -181,6 +184,9 @@ struct Run {
     memory_peak: u64,
     /// Peak resident memory (VmHWM), where the system says.
     rss: Option<u64>,
+    /// The problem's lower bound, and the seconds it takes alone.
+    bound: f64,
+    bound_seconds: f64,
 }
 
 impl Run {
@@ -188,7 +194,7 @@ impl Run {
         let opt = |v: Option<String>| v.unwrap_or_else(|| "n/a".to_string());
         format!(
             "{RESULT} status={} solved={} verified={} makespan={} seconds={} scheduling={} expanded={} \
-             generated={} evaluated={} memory_peak={} rss={}",
+             generated={} evaluated={} memory_peak={} rss={} bound={} bound_seconds={}",
             self.status,
             self.solved,
             self.verified,
@@ -200,6 +206,8 @@ impl Run {
             self.evaluated,
             self.memory_peak,
             opt(self.rss.map(|r| r.to_string())),
+            self.bound,
+            self.bound_seconds,
         )
     }
 
@@ -219,6 +227,8 @@ impl Run {
                 "evaluated" => run.evaluated = value.parse().ok()?,
                 "memory_peak" => run.memory_peak = value.parse().ok()?,
                 "rss" => run.rss = value.parse().ok(),
+                "bound" => run.bound = value.parse().ok()?,
+                "bound_seconds" => run.bound_seconds = value.parse().ok()?,
                 _ => return None,
             }
         }
@@ -248,6 +258,10 @@ fn child(size: Size, args: &Args) -> ExitCode {
         evaluate: args.evaluate,
         ..SolveOptions::from_problem(&problem)
     };
+    // The solve computes it too (its stats.lower_bound); timed alone here.
+    let start = Instant::now();
+    let bound = itags::schedule::lower_bound(&problem);
+    let bound_seconds = start.elapsed().as_secs_f64();
     let start = Instant::now();
     let outcome = solve(&problem, options);
     let seconds = start.elapsed().as_secs_f64();
@@ -282,6 +296,8 @@ fn child(size: Size, args: &Args) -> ExitCode {
         evaluated: s.evaluated,
         memory_peak: s.memory_peak,
         rss: peak_resident(),
+        bound,
+        bound_seconds,
     };
     println!("{}", run.line());
     ExitCode::SUCCESS
@@ -319,16 +335,16 @@ fn parent(args: &Args) -> ExitCode {
     );
     println!(
         "| size | status | makespan | seconds | scheduling s | expanded | generated \
-         | evaluated | search memory peak | peak resident |"
+         | evaluated | search memory peak | peak resident | lower bound | bound s |"
     );
-    println!("|---|---|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|");
     // The first size not solved (later ones are skipped), and whether any
     // run went wrong: a crash or a solution the verifier rejects.
     let mut failed: Option<Size> = None;
     let mut broken = false;
     for size in sizes {
         if let Some(smaller) = failed {
-            println!("| {size} | skipped ({smaller} not solved) | | | | | | | | |");
+            println!("| {size} | skipped ({smaller} not solved) | | | | | | | | | | |");
             continue;
         }
         let repeat = args
@@ -344,7 +360,7 @@ fn parent(args: &Args) -> ExitCode {
             }
             Err(e) => {
                 eprintln!("scale: {size}: {e}");
-                println!("| {size} | error | | | | | | | | |");
+                println!("| {size} | error | | | | | | | | | | |");
                 failed = Some(size);
                 broken = true;
             }
@@ -397,8 +413,9 @@ fn row(size: Size, runs: &[Run]) -> String {
     let scheduling = median(runs.iter().map(|r| r.scheduling).collect());
     let memory_peak = runs.iter().map(|r| r.memory_peak).max().unwrap_or(0);
     let rss = runs.iter().map(|r| r.rss).max().flatten();
+    let bound_seconds = median(runs.iter().map(|r| r.bound_seconds).collect());
     format!(
-        "| {size} | {} | {} | {seconds:.3} | {scheduling:.3} | {} | {} | {} | {} | {} |",
+        "| {size} | {} | {} | {seconds:.3} | {scheduling:.3} | {} | {} | {} | {} | {} | {:.1} | {bound_seconds:.4} |",
         last.status,
         last.makespan.map_or("-".to_string(), |m| format!("{m:.1}")),
         last.expanded,
@@ -406,5 +423,6 @@ fn row(size: Size, runs: &[Run]) -> String {
         last.evaluated,
         bytes_text(memory_peak),
         rss.map_or("n/a".to_string(), bytes_text),
+        last.bound,
     )
 }

@@ -454,9 +454,10 @@ fn lower_bound_by_hand() {
     // 20 + 1 + 10 = 31. The workload bound: r1 alone has a, so it does A
     // and B, B last (A before B): 10 to A, 5 at A, 10 from A's end to B,
     // B's 1 s and 10 s of moving: 36, the optimum (r1 goes on from A, so B
-    // starts at 25 and ends at 36).
+    // starts at 25 and ends at 36), which the bound's search reaches to
+    // within its stopping tolerance.
     let bound = itags::schedule::lower_bound(&p);
-    assert!((bound - 36.0).abs() <= 36.0 * 1e-9, "{bound}");
+    assert!(bound <= 36.0 && bound >= 36.0 * (1.0 - 1e-6), "{bound}");
     let outcome = itags::solve(&p, itags::SolveOptions::default());
     assert_eq!(outcome.solution.makespan, Some(36.0));
     assert_eq!(outcome.stats.lower_bound, bound);

@@ -57,8 +57,9 @@ pub fn lower_bound(problem: &Problem) -> f64 {
         .collect();
     let path = critical_path(problem, |t| times[t]);
     let exec: Vec<f64> = times.iter().map(|&(_, e)| e).collect();
-    let work = workload_bound(problem, |_| &[], &exec, Effort::Problem);
-    path.max(load_bound(problem)).max(work)
+    let floor = path.max(load_bound(problem));
+    let work = workload_bound(problem, |_| &[], &exec, Effort::Problem, floor);
+    floor.max(work)
 }
 
 /// The busiest robot's work: for each trait, the tasks that need it keep
@@ -138,10 +139,9 @@ impl Prepared<'_, '_> {
             .collect();
         let path = critical_path(problem, |t| times[t]);
         let exec: Vec<f64> = times.iter().map(|&(_, e)| e).collect();
-        let work = workload_bound(problem, |t| inst.members(t), &exec, Effort::Node);
-        path.max(load_bound(problem))
-            .max(work)
-            .max(inst.s.problem_bound())
+        let floor = path.max(load_bound(problem)).max(inst.s.problem_bound());
+        let work = workload_bound(problem, |t| inst.members(t), &exec, Effort::Node, floor);
+        floor.max(work)
     }
 }
 

@@ -35,6 +35,20 @@
 //! needed. With mu = 0 the travel into a task is simply the least over
 //! its possible ways in; with mu the ways in must come from tasks the
 //! robot attends, once each (the assignment relaxation of its route).
+//!
+//! **Coalitions.** A task's cheapest coalition is bounded from below: the
+//! robots every coalition has (its members, and robots without which a
+//! trait stays unmet) at their weights, every other robot of negative
+//! weight, and the larger of an exact set cover (a DP over subsets) of the
+//! traits that any one robot bringing them meets alone (0/1 skills) and
+//! the fractional cover of each other trait alone, at the weights' positive
+//! parts.
+//!
+//! **Effort.** The search's rounds, their stopping rules and the sizes
+//! past which it keeps mu = 0 or shares the ways in of every task change
+//! only how close it comes, never its soundness. When a greedy allocation's
+//! busiest route (an upper bound on every value of the relaxation) is at
+//! most the bound the caller already has, the search is skipped.
 
 use crate::problem::traits::TRAIT_TOLERANCE;
 use crate::problem::Problem;
@@ -42,48 +56,125 @@ use crate::problem::Problem;
 /// At most this many traits of a task are covered exactly, by a set-cover
 /// DP over their subsets (2^5 states); any more are bounded one at a time.
 const EXACT_TRAITS: usize = 5;
+
 /// How much work the search may do.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(super) enum Effort {
-    /// Once per solve: at most 2 million robot-task terms over its rounds.
+    /// Once per solve.
     Problem,
-    /// Once per search node: at most 200,000.
+    /// Once per search node: a tenth of that.
     Node,
 }
 
 impl Effort {
+    /// Robot-task terms the search may evaluate over its rounds.
     fn budget(self) -> usize {
         match self {
             Effort::Problem => 2_000_000,
             Effort::Node => 200_000,
         }
     }
+
+    /// Ways in the search may hold ([`Ways`]): beyond, it keeps mu = 0.
+    fn ways(self) -> usize {
+        match self {
+            Effort::Problem => 2_000_000,
+            Effort::Node => 100_000,
+        }
+    }
+
+    /// Distance evaluations [`nearest`] may spend on robots' own ways in.
+    fn nearest(self) -> usize {
+        match self {
+            Effort::Problem => 40_000_000,
+            Effort::Node => 4_000_000,
+        }
+    }
 }
+
 /// Rounds of the search, at most and at least (size permitting).
 const MAX_ROUNDS: usize = 400;
 const MIN_ROUNDS: usize = 8;
 /// The relative margin taken off the bound for rounding.
 const ROUNDING: f64 = 1e-12;
-/// The multipliers on the ways out are searched only when robots x tasks^2
-/// is at most this (each round then reads every way in of every robot).
-const ROUTE_LIMIT: usize = 200_000;
 
 /// The workload bound (module documentation) when each task `t` already
 /// has the robots `members(t)` (every allocation that adds robots to them
 /// is bounded) and executes for at least `exec[t]`, searching with
-/// `effort`.
+/// `effort`; `floor` is a bound known already, below which the search may
+/// give up (its value is then of no use, but still sound).
 pub(super) fn workload_bound<'m>(
     problem: &Problem,
     members: impl Fn(usize) -> &'m [usize],
     exec: &[f64],
     effort: Effort,
+    floor: f64,
 ) -> f64 {
     if problem.robots().is_empty() || problem.tasks().is_empty() {
         return 0.0;
     }
+    // No value of the relaxation is above a real allocation's busiest
+    // route (module documentation): when one is at most the floor, the
+    // search cannot beat the floor.
+    if busiest_greedy(problem, &members, exec) <= floor {
+        return 0.0;
+    }
     // Rounding in the sums may put the value a hair above the exact
     // relaxation's: a margin far above any rounding error keeps it sound.
-    Workload::new(problem, members, exec).search(effort.budget()) * (1.0 - ROUNDING)
+    Workload::new(problem, members, exec, effort).search(effort.budget(), floor) * (1.0 - ROUNDING)
+}
+
+/// The busiest robot's route, by the relaxation's costs (execution at
+/// least `exec[t]` and the robot's own straight line, straight-line travel
+/// from its start or its last task), of a greedy allocation that adds
+/// robots to `members`: tasks in topological order, each trait still unmet
+/// by the robot that would end it earliest. Infinite when one cannot be
+/// met. Every (lambda, mu) of the relaxation values this allocation's
+/// routes at most their busiest (its brackets are at most 0), and the
+/// relaxation's value is at most that.
+fn busiest_greedy<'m>(
+    problem: &Problem,
+    members: &impl Fn(usize) -> &'m [usize],
+    exec: &[f64],
+) -> f64 {
+    let (tasks, robots, q) = (problem.tasks(), problem.robots(), problem.robot_traits());
+    let y = problem.desired_traits();
+    let mut at: Vec<_> = robots.iter().map(|r| problem.point(r.at.point)).collect();
+    let mut load = vec![0.0f64; robots.len()];
+    let speed = |r: usize| problem.species()[robots[r].species.index()].speed;
+    for &t in problem.network().topological_order() {
+        let (from, to) = (
+            problem.point(tasks[t].from.point),
+            problem.point(tasks[t].to.point),
+        );
+        let cost = |r: usize, at: &[crate::geometry::Point]| {
+            let own = tasks[t].duration + from.distance(to) / speed(r);
+            exec[t].max(own) + at[r].distance(from) / speed(r)
+        };
+        let mut short: Vec<(usize, f64)> = (0..problem.traits().len())
+            .filter(|&u| y.get(t, u) > 0.0)
+            .map(|u| (u, y.get(t, u) * (1.0 - TRAIT_TOLERANCE)))
+            .collect();
+        let mut coalition: Vec<usize> = members(t).to_vec();
+        for &r in &coalition {
+            short.iter_mut().for_each(|(u, need)| *need -= q.get(r, *u));
+        }
+        while let Some(&(u, _)) = short.iter().find(|s| s.1 > 0.0) {
+            let pick = (0..robots.len())
+                .filter(|&r| q.get(r, u) > 0.0 && !coalition.contains(&r))
+                .min_by(|&a, &b| (load[a] + cost(a, &at)).total_cmp(&(load[b] + cost(b, &at))));
+            let Some(r) = pick else {
+                return f64::INFINITY;
+            };
+            short.iter_mut().for_each(|(u, need)| *need -= q.get(r, *u));
+            coalition.push(r);
+        }
+        for &r in &coalition {
+            load[r] += cost(r, &at);
+            at[r] = to;
+        }
+    }
+    load.into_iter().fold(0.0, f64::max)
 }
 
 /// Robot r's travel into a task from its start (`None`) or a task.
@@ -98,41 +189,41 @@ struct Workload {
     start: Vec<f64>,
     /// The least travel in over every possible way in (start included).
     entry: Vec<f64>,
-    /// Every possible way in from a task, with its travel time: only when
-    /// robots x tasks^2 is at most [`ROUTE_LIMIT`].
-    ways: Option<Vec<Vec<(u32, f64)>>>,
+    /// Every possible way in from a task, when there are few enough.
+    ways: Option<Ways>,
+    /// Each robot's speed.
+    speed: Vec<f64>,
     covers: Vec<Cover>,
 }
 
 impl Workload {
-    fn new<'m>(problem: &Problem, members: impl Fn(usize) -> &'m [usize], exec: &[f64]) -> Self {
+    fn new<'m>(
+        problem: &Problem,
+        members: impl Fn(usize) -> &'m [usize],
+        exec: &[f64],
+        effort: Effort,
+    ) -> Self {
         let (tasks, robots) = (problem.tasks(), problem.robots());
         let (n, m) = (tasks.len(), robots.len());
-        let net = problem.network();
         let attends = attendance(problem, &members);
-        let near = nearest(problem, &attends);
-        let gap = |a: usize, b: usize| {
-            problem
-                .point(tasks[a].to.point)
-                .distance(problem.point(tasks[b].from.point))
+        let ways = Ways::new(problem, &attends, effort.ways());
+        let near: Vec<std::rc::Rc<Vec<f64>>> = match &ways {
+            Some(w) => w.nearest(),
+            None => nearest(problem, &attends, effort.nearest()),
         };
-        let mut ways = (m * n * n <= ROUTE_LIMIT).then(|| vec![Vec::new(); n * m]);
+        let speed: Vec<f64> = robots
+            .iter()
+            .map(|r| problem.species()[r.species.index()].speed)
+            .collect();
         let (mut exec_rt, mut start, mut entry) =
             (vec![0.0; n * m], vec![0.0; n * m], vec![0.0; n * m]);
         for (r, robot) in robots.iter().enumerate() {
-            let speed = problem.species()[robot.species.index()].speed;
             for (t, task) in tasks.iter().enumerate() {
                 let (from, to) = (problem.point(task.from.point), problem.point(task.to.point));
                 let k = t * m + r;
-                exec_rt[k] = exec[t].max(task.duration + from.distance(to) / speed);
-                start[k] = problem.point(robot.at.point).distance(from) / speed;
-                entry[k] = start[k].min(near[r][t] / speed);
-                if let Some(ways) = ways.as_mut() {
-                    ways[k] = (0..n)
-                        .filter(|&o| o != t && attends[r][o] && !net.precedes(t, o))
-                        .map(|o| (o as u32, gap(o, t) / speed))
-                        .collect();
-                }
+                exec_rt[k] = exec[t].max(task.duration + from.distance(to) / speed[r]);
+                start[k] = problem.point(robot.at.point).distance(from) / speed[r];
+                entry[k] = start[k].min(near[r][t] / speed[r]);
             }
         }
         Workload {
@@ -141,13 +232,14 @@ impl Workload {
             start,
             entry,
             ways,
+            speed,
             covers: (0..n).map(|t| Cover::new(problem, t, members(t))).collect(),
         }
     }
 
     /// The best value of the relaxation found (module documentation):
     /// first with mu = 0, then, when the size allows, with mu as well.
-    fn search(&self, budget: usize) -> f64 {
+    fn search(&self, budget: usize, floor: f64) -> f64 {
         let terms: usize = self
             .covers
             .iter()
@@ -156,20 +248,35 @@ impl Workload {
             .max(1);
         let rounds = (budget / terms).clamp(MIN_ROUNDS, MAX_ROUNDS);
         let mut state = State::new(self.robots, self.covers.len());
+        let mut since = Progress::default();
         for round in 0..rounds {
             let value = self.round(&mut state, false);
             state.step_lambda(round);
-            if state.settled(value, round) {
+            // Near the busiest robot of the choices, or below the floor,
+            // these rounds are of no more use.
+            let upper = state.upper(round);
+            if state.best >= upper * (1.0 - 1e-6) || upper < floor || since.stalled(value) {
                 break;
             }
         }
-        if let Some(ways) = &self.ways {
-            let per_round: usize = ways.iter().map(Vec::len).sum::<usize>() + terms;
-            let more = (budget / per_round.max(1)).clamp(MIN_ROUNDS, MAX_ROUNDS);
+        // The ways out raise the value by at most a third on the mrta
+        // benchmark (a tenth at the median): further below the floor than
+        // that, they are not worth their rounds.
+        if self.ways.is_some() && state.best * REACH >= floor {
+            // A robot's cheapest way in is found after a few of its
+            // nearest: count each term four times.
+            let more = (budget / (4 * terms)).clamp(MIN_ROUNDS, MAX_ROUNDS);
+            let mut since = Progress {
+                best: state.best,
+                ..Progress::default()
+            };
             for round in 0..more {
                 self.round(&mut state, true);
                 state.step_lambda(round);
                 state.step_mu(round);
+                if since.stalled(state.best) {
+                    break;
+                }
             }
         }
         state.best
@@ -187,7 +294,7 @@ impl Workload {
             for &r in &cover.robots {
                 let k = t * m + r;
                 let (travel, way) = if routes {
-                    self.way_in(s, r, k)
+                    self.way_in(s, r, t, k)
                 } else {
                     (self.entry[k], None)
                 };
@@ -208,18 +315,87 @@ impl Workload {
         value
     }
 
-    /// Robot r's cheapest way into the task at index `k` under the state's
-    /// multipliers: its travel time and where from.
-    fn way_in(&self, s: &State, r: usize, k: usize) -> (f64, Way) {
-        let (lambda, base) = (s.lambda[r], r * s.stride);
+    /// Robot r's cheapest way into task t (at index `k`) under the
+    /// state's multipliers: its travel time and where from. The ways come
+    /// nearest first and the multipliers are at least 0, so the scan stops
+    /// at the first way whose travel alone costs more than the best.
+    fn way_in(&self, s: &State, r: usize, t: usize, k: usize) -> (f64, Way) {
+        let (lambda, base, speed) = (s.lambda[r], r * s.stride, self.speed[r]);
         let mut best = (lambda * self.start[k] + s.mu[base], self.start[k], None);
-        for &(o, time) in &self.ways.as_ref().expect("routes")[k] {
+        let ways = self.ways.as_ref().expect("routes");
+        for &(d, o) in &ways.lists[ways.of[r]][t] {
+            let time = d / speed;
+            if lambda * time >= best.0 {
+                break;
+            }
             let v = lambda * time + s.mu[base + 1 + o as usize];
             if v < best.0 {
                 best = (v, time, Some(o));
             }
         }
         (best.1, best.2)
+    }
+}
+
+/// The ways into each task from the other tasks a robot may attend (not
+/// one the task must precede), shared by robots that may attend the same
+/// tasks.
+struct Ways {
+    /// Per robot, its list (an index into `lists`).
+    of: Vec<usize>,
+    /// Per list, per task: the straight-line distance from each possible
+    /// task's `to` to the task's `from`, and that task; nearest first.
+    lists: Vec<Vec<Vec<(f64, u32)>>>,
+}
+
+impl Ways {
+    /// The ways of the robots that may attend `attends`, or None when they
+    /// would be more than `limit`.
+    fn new(problem: &Problem, attends: &[Vec<bool>], limit: usize) -> Option<Ways> {
+        let (tasks, net) = (problem.tasks(), problem.network());
+        let n = tasks.len();
+        let mut rows: std::collections::BTreeMap<&[bool], usize> = Default::default();
+        let of: Vec<usize> = attends
+            .iter()
+            .map(|row| {
+                let next = rows.len();
+                *rows.entry(&row[..]).or_insert(next)
+            })
+            .collect();
+        if rows.len().saturating_mul(n * n) > limit {
+            return None;
+        }
+        let mut lists = vec![Vec::new(); rows.len()];
+        for (row, &i) in &rows {
+            lists[i] = (0..n)
+                .map(|t| {
+                    let from = problem.point(tasks[t].from.point);
+                    let mut list: Vec<(f64, u32)> = (0..n)
+                        .filter(|&o| o != t && row[o] && !net.precedes(t, o))
+                        .map(|o| (problem.point(tasks[o].to.point).distance(from), o as u32))
+                        .collect();
+                    list.sort_by(|a, b| a.0.total_cmp(&b.0));
+                    list
+                })
+                .collect();
+        }
+        Some(Ways { of, lists })
+    }
+
+    /// Per robot and task, the distance of the nearest way in from a task
+    /// (infinite when there is none).
+    fn nearest(&self) -> Vec<std::rc::Rc<Vec<f64>>> {
+        let near: Vec<std::rc::Rc<Vec<f64>>> = self
+            .lists
+            .iter()
+            .map(|list| {
+                let first = list
+                    .iter()
+                    .map(|w| w.first().map_or(f64::INFINITY, |f| f.0));
+                std::rc::Rc::new(first.collect())
+            })
+            .collect();
+        self.of.iter().map(|&i| near[i].clone()).collect()
     }
 }
 
@@ -243,16 +419,13 @@ fn attendance<'m>(problem: &Problem, members: &impl Fn(usize) -> &'m [usize]) ->
     attends
 }
 
-/// Distance evaluations [`nearest`] may spend on robots' own ways in.
-const NEAREST_BUDGET: usize = 40_000_000;
-
 /// For each robot and task, the straight-line distance into the task's
 /// `from` from the nearest `to` of a task the robot may attend that may
 /// come before it (not one it must precede); infinite when there is none.
-/// Robots that may attend the same tasks share the answer; past
-/// [`NEAREST_BUDGET`], the rest take the nearest over every task (fewer
+/// Robots that may attend the same tasks share the answer; past `budget`
+/// distance evaluations, the rest take the nearest over every task (fewer
 /// exclusions, so no larger: still sound).
-fn nearest(problem: &Problem, attends: &[Vec<bool>]) -> Vec<std::rc::Rc<Vec<f64>>> {
+fn nearest(problem: &Problem, attends: &[Vec<bool>], budget: usize) -> Vec<std::rc::Rc<Vec<f64>>> {
     let (tasks, net) = (problem.tasks(), problem.network());
     let n = tasks.len();
     let ends: Vec<_> = tasks.iter().map(|k| problem.point(k.to.point)).collect();
@@ -273,7 +446,7 @@ fn nearest(problem: &Problem, attends: &[Vec<bool>]) -> Vec<std::rc::Rc<Vec<f64>
         .iter()
         .map(|row| match shared.get(&row[..]) {
             Some(v) => v.clone(),
-            None if spent + n * n > NEAREST_BUDGET => any.clone(),
+            None if spent + n * n > budget => any.clone(),
             None => {
                 spent += n * n;
                 let v = near(&|o| row[o]);
@@ -282,6 +455,46 @@ fn nearest(problem: &Problem, attends: &[Vec<bool>]) -> Vec<std::rc::Rc<Vec<f64>
             }
         })
         .collect()
+}
+
+/// How far the rounds with mu may take the value above those without it,
+/// for the search's effort only (never its soundness).
+const REACH: f64 = 1.5;
+
+/// Rounds without a gain after which a phase of the search stops, and
+/// the least relative gain that counts.
+const PATIENCE: usize = 40;
+const GAIN: f64 = 1e-4;
+
+/// A phase that has not gained at all in its first this many rounds stops.
+const FIRST_PATIENCE: usize = 30;
+
+/// The best value of a phase so far and how many rounds ago it last grew
+/// by more than [`GAIN`], and whether it ever did.
+#[derive(Default)]
+struct Progress {
+    best: f64,
+    idle: usize,
+    gained: bool,
+}
+
+impl Progress {
+    /// Takes this round's value: whether the phase has stalled.
+    fn stalled(&mut self, value: f64) -> bool {
+        if value > self.best * (1.0 + GAIN) {
+            self.best = value;
+            self.idle = 0;
+            self.gained = true;
+        } else {
+            self.idle += 1;
+        }
+        self.idle
+            >= if self.gained {
+                PATIENCE
+            } else {
+                FIRST_PATIENCE
+            }
+    }
 }
 
 /// The multipliers and what the last round chose.
@@ -298,8 +511,10 @@ struct State {
     trip: Vec<(f64, Way)>,
     scratch: Scratch,
     best: f64,
-    /// The loads summed over the rounds with mu = 0.
+    /// The loads summed over the rounds with mu = 0, and the least
+    /// busiest robot of one of those rounds.
     loads: Vec<f64>,
+    least: f64,
 }
 
 impl State {
@@ -317,19 +532,25 @@ impl State {
             scratch: Scratch::default(),
             best: 0.0,
             loads: vec![0.0; robots],
+            least: f64::INFINITY,
         }
     }
 
-    /// Whether the rounds with mu = 0 may stop: the averaged choices are a
-    /// fractional allocation whose busiest robot bounds every lambda's
-    /// value from above, and the best value is within 1e-6 of it.
-    fn settled(&mut self, _value: f64, round: usize) -> bool {
-        let mut upper = 0.0f64;
+    /// The busiest robot of the averaged choices of the rounds with mu = 0
+    /// so far (this one the `round`-th), or of the least busy round's: when
+    /// every task's cover is of one kind (exact, or one fractional trait)
+    /// these are fractional allocations of the relaxation, so an upper
+    /// bound on its value with mu = 0 for every lambda; an estimate
+    /// otherwise, which only the search's effort depends on.
+    fn upper(&mut self, round: usize) -> f64 {
+        let (mut mean, mut this) = (0.0f64, 0.0f64);
         for (sum, &l) in self.loads.iter_mut().zip(&self.load) {
             *sum += l;
-            upper = upper.max(*sum / (round + 1) as f64);
+            mean = mean.max(*sum / (round + 1) as f64);
+            this = this.max(l);
         }
-        self.best >= upper * (1.0 - 1e-6)
+        self.least = self.least.min(this);
+        mean.min(self.least)
     }
 
     /// Exponentiated gradient on lambda: more weight on the busiest robots.
