@@ -79,10 +79,26 @@ impl<'i, 's, 'a> Estimator<'i, 's, 'a> {
     /// `task`, under the parent's order; the parent's makespan when the
     /// robot is already on the task.
     pub fn makespan(&self, robot: RobotId, task: TaskId) -> Result<f64, ScheduleError> {
+        Ok(self.insertion(robot, task)?.makespan)
+    }
+
+    /// [`makespan`](Estimator::makespan), with what the insertion does
+    /// locally: how much later the task ends, and how much later the
+    /// robot could start its next task (0 for either when it is no later).
+    pub(crate) fn insertion(
+        &self,
+        robot: RobotId,
+        task: TaskId,
+    ) -> Result<Insertion, ScheduleError> {
         let (r, t) = (robot.index(), task.index());
         let (s, p) = (self.inst.s, self.inst.s.problem);
         if self.inst.members(t).contains(&r) {
-            return Ok(self.parent.makespan);
+            let makespan = self.parent.makespan;
+            return Ok(Insertion {
+                makespan,
+                later: 0.0,
+                push: 0.0,
+            });
         }
         let own = &self.own[r];
         let i = own.partition_point(|&x| self.pos[x] < self.pos[t]);
@@ -96,12 +112,30 @@ impl<'i, 's, 'a> Estimator<'i, 's, 'a> {
         let start = self.parent.start[t].max(arrive);
         let exec = self.inst.exec(t).max(s.exec_time(r, t)?);
         let mut tail = self.tail[t];
+        let mut push = 0.0f64;
         if let Some(y) = next {
             let leg = s
                 .travel(r, task.to.point, p.tasks()[y].from.point)
                 .map_err(|e| s.motion_error(r, Some(t), y, e))?;
             tail = tail.max(leg + self.inst.exec(y) + self.tail[y]);
+            push = (start + exec + leg - self.parent.start[y]).max(0.0);
         }
-        Ok(self.parent.makespan.max(start + exec + tail))
+        Ok(Insertion {
+            makespan: self.parent.makespan.max(start + exec + tail),
+            later: (start + exec - self.parent.end[t]).max(0.0),
+            push,
+        })
     }
+}
+
+/// What adding a robot to a task does under the parent's order (see
+/// [`Estimator::insertion`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Insertion {
+    /// An upper bound on the child's makespan.
+    pub(crate) makespan: f64,
+    /// How much later the task ends.
+    pub(crate) later: f64,
+    /// How much later the robot's next task could start.
+    pub(crate) push: f64,
 }

@@ -191,6 +191,55 @@ impl<'s, 'a> Instance<'s, 'a> {
     }
 }
 
+impl Instance<'_, '_> {
+    /// Robot `r` added to task `t` in place (nothing when it is a member):
+    /// the same instance as [`Scheduler::instance`] builds for the larger
+    /// allocation, at the cost of one robot's travel table.
+    pub(super) fn assign(&mut self, t: usize, r: usize) -> Result<(), ScheduleError> {
+        if self.members[t].contains(&r) {
+            return Ok(());
+        }
+        let e = self.s.exec_time(r, t)?;
+        let m = &mut self.members[t];
+        m.insert(m.partition_point(|&x| x < r), r);
+        self.exec[t] = self.exec[t].max(e);
+        self.slot[r][t] = 1;
+        self.renumber(r);
+        Ok(())
+    }
+
+    /// Robot `r` taken off task `t` in place (nothing when it is not a
+    /// member).
+    pub(super) fn unassign(&mut self, t: usize, r: usize) -> Result<(), ScheduleError> {
+        let Some(i) = self.members[t].iter().position(|&x| x == r) else {
+            return Ok(());
+        };
+        self.members[t].remove(i);
+        let mut e = self.s.problem.tasks()[t].duration;
+        for &x in &self.members[t] {
+            e = e.max(self.s.exec_time(x, t)?);
+        }
+        self.exec[t] = e;
+        self.slot[r][t] = 0;
+        self.renumber(r);
+        Ok(())
+    }
+
+    /// Robot `r`'s slots, count and travel table again from which slots
+    /// are set.
+    fn renumber(&mut self, r: usize) {
+        let mut own = Vec::with_capacity(self.count[r] + 1);
+        for (x, slot) in self.slot[r].iter_mut().enumerate() {
+            if *slot != 0 {
+                own.push(x);
+                *slot = own.len() as u32;
+            }
+        }
+        self.count[r] = own.len();
+        self.legs[r] = self.s.legs_of(r, &own);
+    }
+}
+
 impl View for Instance<'_, '_> {
     fn s(&self) -> &Scheduler<'_> {
         self.s

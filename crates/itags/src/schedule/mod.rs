@@ -276,6 +276,28 @@ impl<'s, 'a> Prepared<'s, 'a> {
         tabu::tabu(&self.0, &order, iterations)
     }
 
+    /// Adds `robot` to `task` in place: this is then the larger
+    /// allocation, prepared, at the cost of the robot's travel table (an
+    /// insertion builds a coalition robot by robot this way).
+    pub(crate) fn assign(&mut self, robot: RobotId, task: TaskId) -> Result<(), ScheduleError> {
+        self.0.assign(task.index(), robot.index())
+    }
+
+    /// Takes `robot` off `task` in place (undoes [`Prepared::assign`]).
+    pub(crate) fn unassign(&mut self, robot: RobotId, task: TaskId) -> Result<(), ScheduleError> {
+        self.0.unassign(task.index(), robot.index())
+    }
+
+    /// The tasks on the critical path of `order`'s schedule (no tabu
+    /// search), from the one that ends last back to the first.
+    pub(crate) fn critical_path(&self, order: &[TaskId]) -> Result<Vec<TaskId>, ScheduleError> {
+        let order: Vec<usize> = order.iter().map(|t| t.index()).collect();
+        let pass = pass::forward(&self.0, &order)?;
+        let mut tasks = Vec::new();
+        pass::critical_tasks(&pass, &mut tasks);
+        Ok(tasks.into_iter().map(TaskId::from).collect())
+    }
+
     /// Upper bounds on the makespans of this allocation's children, read
     /// off `schedule` (of this allocation) without scheduling them.
     pub fn estimator<'p>(
@@ -295,10 +317,33 @@ impl<'s, 'a> Prepared<'s, 'a> {
         task: TaskId,
         iterations: usize,
     ) -> Result<Schedule, ScheduleError> {
+        self.child_at(parent, (robot, task), iterations, false)
+    }
+
+    /// [`child`](Prepared::child) with no tabu search, the task also tried
+    /// just before each of the robot's tasks that come after it in the
+    /// order: any place in the robot's sequence (for best insertion, whose
+    /// tasks keep places in the order that may suit other robots).
+    pub(crate) fn insertion(
+        &self,
+        parent: &Schedule,
+        robot: RobotId,
+        task: TaskId,
+    ) -> Result<Schedule, ScheduleError> {
+        self.child_at(parent, (robot, task), 0, true)
+    }
+
+    fn child_at(
+        &self,
+        parent: &Schedule,
+        (robot, task): (RobotId, TaskId),
+        iterations: usize,
+        later: bool,
+    ) -> Result<Schedule, ScheduleError> {
         let (t, r) = (task.index(), robot.index());
         match self.0.child(t, r)? {
-            Some(inst) => tabu::child(&inst, parent, r, t, iterations),
-            None => tabu::child(&self.0, parent, r, t, iterations),
+            Some(inst) => tabu::child(&inst, parent, (r, t), iterations, later),
+            None => tabu::child(&self.0, parent, (r, t), iterations, later),
         }
     }
 }

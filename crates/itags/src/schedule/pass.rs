@@ -128,3 +128,21 @@ pub(super) fn critical_disjunctions(pass: &Pass, arcs: &mut Vec<(usize, usize)>)
         }
     }
 }
+
+/// The tasks of the critical path of `pass`, from the last to end back to
+/// the first, into `tasks`.
+pub(super) fn critical_tasks(pass: &Pass, tasks: &mut Vec<usize>) {
+    tasks.clear();
+    let Some(mut t) =
+        (0..pass.end.len()).max_by(|&a, &b| pass.end[a].total_cmp(&pass.end[b]).then(b.cmp(&a)))
+    else {
+        return;
+    };
+    loop {
+        tasks.push(t);
+        match pass.bound[t] {
+            Bound::Zero | Bound::Robot(_, None) => break,
+            Bound::Precedence(a) | Bound::Mutex(a) | Bound::Robot(_, Some(a)) => t = a,
+        }
+    }
+}

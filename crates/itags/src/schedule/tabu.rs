@@ -164,14 +164,15 @@ pub(super) fn tabu(
 
 /// The schedule of a child (`v`, the parent plus `r` on `t`) from the
 /// parent's schedule: the parent's order, and `t` moved just before each
-/// task of the robot or after its last one, the best of these; then at
+/// task of the robot that comes before it or after its last one (`later`:
+/// also just before each that comes after it), the best of these; then at
 /// most `iterations` of tabu search if that is worse than the parent.
 pub(super) fn child(
     v: &impl View,
     parent: &Schedule,
-    r: usize,
-    t: usize,
+    (r, t): (usize, usize),
     iterations: usize,
+    later: bool,
 ) -> Result<Schedule, ScheduleError> {
     with_scratch(|sc| {
         let order = &mut sc.order;
@@ -201,6 +202,16 @@ pub(super) fn child(
         );
         if let Some(&last) = sc.tasks.last() {
             moves.extend(move_after(v, order, pos, t, last).map(Some));
+        }
+        if later {
+            // Just before each of the robot's tasks that comes after it
+            // (not next to it), as far as its successors allow.
+            for &x in &sc.tasks {
+                if pos[x] > pos[t] + 1 {
+                    let before = order[pos[x] - 1];
+                    moves.extend(move_after(v, order, pos, t, before).map(Some));
+                }
+            }
         }
         let mut best: Option<(f64, Option<Move>)> = None;
         let mut error = None;
