@@ -62,6 +62,10 @@ pub struct SolveOptions {
     /// the time limit (ITAGS and ITAGS_S; see
     /// [`SearchOptions::improve`](crate::allocate::SearchOptions::improve)).
     pub improve: Option<Duration>,
+    /// Ends the improvement after this many iterations of its large
+    /// neighbourhood search (see
+    /// [`SearchOptions::improve_iterations`](crate::allocate::SearchOptions::improve_iterations)).
+    pub improve_iterations: Option<u64>,
     /// Seconds per time step of the baselines (CFLA, CFLA2, CCF); travel
     /// and work are rounded up to whole steps.
     pub baseline_step: f64,
@@ -89,6 +93,7 @@ impl Default for SolveOptions {
             expand_iterations: s.expand_iterations,
             evaluate: s.evaluate,
             improve: s.improve,
+            improve_iterations: s.improve_iterations,
             baseline_step: 1.0,
             cancel: None,
         }
@@ -128,6 +133,7 @@ impl SolveOptions {
             expand_iterations: self.expand_iterations,
             evaluate: self.evaluate,
             improve: self.improve,
+            improve_iterations: self.improve_iterations,
             cancel: self.cancel.clone(),
         }
     }

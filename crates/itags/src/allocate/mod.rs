@@ -17,7 +17,8 @@
 mod children;
 mod exact;
 pub mod heuristics;
-mod improve;
+mod insert;
+mod lns;
 mod nodes;
 mod reach;
 mod search;
@@ -74,6 +75,12 @@ pub struct SearchOptions {
     /// the time limit) by a local search over allocations; None: stop at
     /// the first, as the paper's algorithm does.
     pub improve: Option<Duration>,
+    /// Ends the improvement phase's large neighbourhood search after this
+    /// many iterations in all (at the end of a round, see
+    /// docs/solving.md), and the improvement with it: a run then depends
+    /// on no clock, only on the seed and the number of threads. None: the
+    /// `improve` budget alone ends it.
+    pub improve_iterations: Option<u64>,
     /// Raised from another thread, ends the search soon after, as a limit
     /// does (see [`Cancel`]). Never written to any output.
     pub cancel: Option<Cancel>,
@@ -95,6 +102,7 @@ impl Default for SearchOptions {
             expand_iterations: 10,
             evaluate: Evaluate::DEFAULT,
             improve: None,
+            improve_iterations: None,
             cancel: None,
         }
     }
@@ -255,8 +263,16 @@ pub struct ImproveStats {
     /// The improvement finished before its time was up: the search went
     /// through every node it had not pruned.
     pub improve_converged: bool,
-    /// Neighbouring allocations scheduled.
+    /// Candidates the large neighbourhood search recreated and scheduled.
     pub improve_evaluated: u64,
+    /// Ruin and recreate iterations of the large neighbourhood search,
+    /// over all its walkers.
+    pub lns_iterations: u64,
+    /// Of those, candidates accepted (late acceptance).
+    pub lns_accepted: u64,
+    /// Times the large neighbourhood search stopped because its best had
+    /// stopped improving (the ITAGS search then went on).
+    pub lns_stalls: u64,
 }
 
 /// What the exact solver (`--algorithm exact`) did.
@@ -328,6 +344,23 @@ pub struct Progress {
 /// what it requires). Generators use it to leave out hopeless problems.
 pub fn unreachable(problem: &Problem, motion: &Motion) -> Option<String> {
     reach::reachability(problem, motion, false)
+}
+
+/// A first answer by best insertion from the empty allocation (see
+/// `insert.rs`), scheduled by a [`Scheduler`](crate::schedule::Scheduler)
+/// with `tabu`: None when some task cannot be met. With a `seed`, varied at
+/// random. Public for the integration tests and benches, not API.
+#[doc(hidden)]
+pub fn insertion_from_empty(
+    problem: &Problem,
+    motion: &Motion,
+    tabu: TabuParams,
+    seed: Option<u64>,
+) -> Option<(Allocation, Schedule)> {
+    let scheduler = crate::schedule::Scheduler::new(problem, motion, tabu);
+    let empty = Allocation::for_problem(problem);
+    let never = crate::stop::Deadline::default();
+    insert::complete(&scheduler, empty, None, &never, seed)
 }
 
 /// Runs ITAGS (or ITAGS_S) on `problem`, calling `progress` about four

@@ -9,7 +9,7 @@ use serde::Serialize;
 
 use super::children::{children, schedule_children, timed, Expansion, Makespan};
 use super::heuristics::{apr_of, nsq, tetaq};
-use super::improve::improve;
+use super::lns::{lns, LnsParams};
 use super::nodes::{member_hash, Expanded, Node, Origin, Seen, NODE_BYTES, SEEN_BYTES};
 use super::reach::reachability;
 use super::{
@@ -322,6 +322,11 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
         let mut best = self.local(first, &deadline, &mut report);
         let stop = loop {
             self.incumbent = Some(best.1.makespan);
+            if let Some(n) = self.options.improve_iterations {
+                if report.lns_iterations >= n {
+                    break Some(format!("iteration limit of {n} LNS iterations reached"));
+                }
+            }
             if deadline.passed() {
                 let limit = by_limit || deadline.cancelled();
                 break limit.then(|| self.limit_before_expanding()).flatten();
@@ -369,8 +374,8 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
         best
     }
 
-    /// `found` improved by the local search until a local optimum or
-    /// `deadline`; what it did goes into `report`.
+    /// `found` improved by the large neighbourhood search until `deadline`
+    /// (or its iteration limit); what it did goes into `report`.
     fn local(
         &mut self,
         found: (Allocation, Schedule),
@@ -397,12 +402,21 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
             }
         };
         tell(found.1.makespan);
+        let params = LnsParams {
+            seed,
+            tabu: iterations,
+            iterations: (self.options.improve_iterations)
+                .map(|n| n.saturating_sub(report.lns_iterations)),
+        };
         let out = timed(&mut self.scheduling, || {
-            improve(scheduler, (iterations, seed), found, clock, deadline, tell)
+            lns(scheduler, params, found, clock, deadline, tell)
         });
         self.last_report = last_report;
         report.improvements += out.improvements;
+        report.lns_iterations += out.iterations;
+        report.lns_accepted += out.accepted;
         report.improve_evaluated += out.evaluated;
+        report.lns_stalls += u64::from(out.stalled);
         if out.last.is_some() {
             report.last_improvement_seconds = out.last;
         }
