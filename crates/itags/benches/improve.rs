@@ -4,13 +4,14 @@
 //! Prints one Markdown row per file, then medians.
 //!
 //! ```text
-//! cargo bench -p itags --bench improve -- [--improve SECONDS] [--planner P] FILES...
+//! cargo bench -p itags --bench improve -- [--improve SECONDS] [--planner P] [--insert-only] FILES...
 //! ```
 //!
 //! Defaults: `--improve 10` (0: no improvement run), the planner of each problem's `solver`
 //! options (else visibility). "first" and "insert" give makespan and wall
 //! seconds; "improved" the makespan after the budget, and the large
-//! neighbourhood search's iterations. Exits non-zero if a solution fails
+//! neighbourhood search's iterations. `--insert-only` times insertion
+//! alone (ITAGS is stopped at once). Exits non-zero if a solution fails
 //! verification.
 
 use std::process::ExitCode;
@@ -25,6 +26,8 @@ use itags::{solve, verify, PlannerKind, Problem, SolveOptions, Status};
 
 struct Args {
     improve: f64,
+    /// Insertion alone: no ITAGS, no improvement.
+    insert_only: bool,
     planner: Option<PlannerKind>,
     files: Vec<String>,
 }
@@ -32,6 +35,7 @@ struct Args {
 fn parse_args() -> Result<Args, String> {
     let mut a = Args {
         improve: 10.0,
+        insert_only: false,
         planner: None,
         files: Vec::new(),
     };
@@ -40,6 +44,7 @@ fn parse_args() -> Result<Args, String> {
         let mut value = |name: &str| args.next().ok_or(format!("{name} needs a value"));
         match arg.as_str() {
             "--bench" => {}
+            "--insert-only" => a.insert_only = true,
             "--improve" => a.improve = value("--improve")?.parse().map_err(|e| format!("{e}"))?,
             "--planner" => {
                 a.planner = Some(value("--planner")?.parse().map_err(|e| format!("{e}"))?)
@@ -64,14 +69,15 @@ fn run(path: &str, args: &Args) -> Result<Row, String> {
     if let Some(p) = args.planner {
         options.planner = p;
     }
-    let first = solve(&problem, options.clone());
-    if first.status != Status::Solved || !verify(&problem, &first.solution).is_empty() {
-        return Err(format!("{path}: the first answer is {:?}", first.status));
+    let first = (!args.insert_only).then(|| solve(&problem, options.clone()));
+    if let Some(first) = &first {
+        if first.status != Status::Solved || !verify(&problem, &first.solution).is_empty() {
+            return Err(format!("{path}: the first answer is {:?}", first.status));
+        }
     }
-    let first_figures = (
-        first.solution.makespan.unwrap_or(f64::NAN),
-        first.stats.seconds,
-    );
+    let first_figures = first.as_ref().map_or((f64::NAN, f64::NAN), |f| {
+        (f.solution.makespan.unwrap_or(f64::NAN), f.stats.seconds)
+    });
     let motion = Motion::new(&problem, options.planner, options.seed);
     let clock = Instant::now();
     let inserted = insertion_from_empty(&problem, &motion, TabuParams::default(), None);
@@ -83,24 +89,28 @@ fn run(path: &str, args: &Args) -> Result<Row, String> {
             return Err(format!("{path}: insertion's answer fails: {bad:?}"));
         }
     }
-    let improved = if args.improve > 0.0 {
-        options.improve = Some(Duration::from_secs_f64(args.improve));
-        solve(&problem, options)
-    } else {
-        first
+    let improved = match first {
+        Some(_) if args.improve > 0.0 => {
+            options.improve = Some(Duration::from_secs_f64(args.improve));
+            Some(solve(&problem, options))
+        }
+        first => first,
     };
-    if !verify(&problem, &improved.solution).is_empty() {
-        return Err(format!("{path}: the improved answer fails verification"));
+    if let Some(i) = &improved {
+        if !verify(&problem, &i.solution).is_empty() {
+            return Err(format!("{path}: the improved answer fails verification"));
+        }
     }
     let lns = improved
-        .stats
-        .improvement
         .as_ref()
+        .and_then(|i| i.stats.improvement.as_ref())
         .map_or(0, |i| i.lns_iterations);
     let row = Row {
         first: first_figures,
         insert: inserted.map(|(_, s)| (s.makespan, insert_seconds)),
-        improved: improved.solution.makespan.unwrap_or(f64::NAN),
+        improved: improved
+            .and_then(|i| i.solution.makespan)
+            .unwrap_or(f64::NAN),
     };
     let (im, is) = row.insert.unwrap_or((f64::NAN, f64::NAN));
     println!(

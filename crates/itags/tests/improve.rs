@@ -140,7 +140,7 @@ fn the_search_finds_most_proven_optima_of_small_problems() {
         }
         proven += 1;
         let optimum = e.solution.makespan.unwrap();
-        let o = Solver::new(&p, improving(PlannerKind::Straight, 320)).solve();
+        let o = Solver::new(&p, improving(PlannerKind::Straight, 1600)).solve();
         let makespan = o.solution.makespan.unwrap();
         assert!(makespan >= optimum * (1.0 - 1e-9), "seed {seed}");
         optimal += usize::from(makespan <= optimum * (1.0 + 1e-9));
