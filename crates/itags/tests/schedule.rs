@@ -457,7 +457,7 @@ fn lower_bound_by_hand() {
     // starts at 25 and ends at 36), which the bound's search reaches to
     // within its stopping tolerance.
     let bound = itags::schedule::lower_bound(&p);
-    assert!(bound <= 36.0 && bound >= 36.0 * (1.0 - 1e-6), "{bound}");
+    assert!((36.0 * (1.0 - 1e-6)..=36.0).contains(&bound), "{bound}");
     let outcome = itags::solve(&p, itags::SolveOptions::default());
     assert_eq!(outcome.solution.makespan, Some(36.0));
     assert_eq!(outcome.stats.lower_bound, bound);
