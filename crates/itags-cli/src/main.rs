@@ -313,13 +313,17 @@ pub struct SolveArgs {
     #[arg(long, default_value_t = itags::solve::Evaluate::DEFAULT)]
     evaluate: itags::solve::Evaluate,
     /// After the first solution, keep improving it for this many seconds
-    /// (within --time-limit) by a local search over allocations (itags,
-    /// sequential).
+    /// (within --time-limit) by a large neighbourhood search over
+    /// allocation and order (itags, sequential).
     #[arg(long, allow_negative_numbers = true, value_parser = common::positive_seconds)]
     improve: Option<f64>,
     /// Seed of every random choice.
     #[arg(long, allow_negative_numbers = true)]
     seed: Option<u64>,
+    /// Never start the greedy dive that gives ITAGS an answer when its
+    /// search goes long without one: the paper's algorithm alone.
+    #[arg(long)]
+    no_dive: bool,
     /// Write the solution here instead of standard output.
     #[arg(short, long)]
     output: Option<PathBuf>,

@@ -24,6 +24,7 @@ pub fn solve(args: &SolveArgs) -> ExitCode {
         improve: args.improve,
         step: Some(args.step),
         seed: args.seed,
+        dive: args.no_dive.then_some(false),
     };
     let options = match choices.options(&problem, flag) {
         Ok(o) => o,

@@ -49,7 +49,9 @@ pyo3::create_exception!(
 /// NSQ), `planner` ("visibility", "lazy-prm", "straight"), `time_limit` and
 /// `improve` (seconds), `node_limit`, `memory_limit` (bytes, or text such as
 /// "4GiB"; default 2GiB), `evaluate` ("all" or a number of children),
-/// `step` (seconds per step of the baselines), `seed`.
+/// `step` (seconds per step of the baselines), `seed`, `dive` (False: never
+/// the greedy dive that gives ITAGS an answer when its search goes long
+/// without one).
 ///
 /// `progress`, a callable, is called about four times a second while the
 /// search runs (ITAGS, ITAGS_S and exact; the baselines report nothing)
@@ -63,7 +65,7 @@ pyo3::create_exception!(
 #[pyfunction]
 #[pyo3(signature = (problem, *, algorithm=None, alpha=None, planner=None, time_limit=None,
     node_limit=None, memory_limit=None, evaluate=None, improve=None, step=None, seed=None,
-    progress=None))]
+    dive=None, progress=None))]
 #[allow(clippy::too_many_arguments)]
 fn solve<'py>(
     py: Python<'py>,
@@ -78,6 +80,7 @@ fn solve<'py>(
     improve: Option<f64>,
     step: Option<f64>,
     seed: Option<&Bound<'py, PyAny>>,
+    dive: Option<bool>,
     progress: Option<Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let choices = Choices {
@@ -91,6 +94,7 @@ fn solve<'py>(
         improve,
         step,
         seed: whole(seed, "seed", 0)?,
+        dive,
     };
     let problem = input::problem_warned(py, &source(problem, "problem")?)?;
     let mut options = choices

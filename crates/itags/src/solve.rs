@@ -299,6 +299,9 @@ pub struct Choices {
     pub step: Option<f64>,
     /// Seed of every random choice.
     pub seed: Option<u64>,
+    /// Whether ITAGS may start its greedy dive (default true;
+    /// [`SolveOptions::dive`]).
+    pub dive: Option<bool>,
 }
 
 impl Choices {
@@ -343,6 +346,7 @@ impl Choices {
         options.resident_limit = Some(memory);
         options.evaluate = self.evaluate.unwrap_or(options.evaluate);
         options.seed = self.seed.unwrap_or(options.seed);
+        options.dive = self.dive.unwrap_or(options.dive);
         Ok(options)
     }
 }

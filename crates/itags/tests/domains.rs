@@ -472,10 +472,39 @@ fn roof_survivors_are_for_the_air_only_and_leave_the_rest_alone() {
         on_roofs >= 12,
         "only {on_roofs} roof survivors in 12 problems"
     );
-    // Interleaving prunes what the roofs rule out, and still solves.
+    // The search leaves out the robots the roofs rule out, and still
+    // solves: every roof task's coalition flies.
     let (p, _) = Problem::from_file(&roofs.generate(0), None).unwrap();
     let outcome = Solver::new(&p, SolveOptions::default()).solve();
     assert_eq!(outcome.status, Status::Solved);
-    assert!(outcome.stats.pruned_motion > 0);
     assert!(verify(&p, &outcome.solution).is_empty());
+    let roof_points: Vec<_> = p
+        .places()
+        .iter()
+        .filter(|pl| pl.name.starts_with("roof-survivor-"))
+        .map(|pl| pl.point)
+        .collect();
+    let allocation = outcome.solution.allocation.as_ref().unwrap();
+    let mut roof_tasks = 0;
+    for task in p
+        .tasks()
+        .iter()
+        .filter(|t| roof_points.contains(&t.from.point))
+    {
+        roof_tasks += 1;
+        for name in &allocation[&task.name] {
+            let robot = p.robots().iter().find(|r| &r.name == name).unwrap();
+            assert_eq!(
+                robot.species.index(),
+                aerial_of(&p),
+                "{name} on {}",
+                task.name
+            );
+        }
+    }
+    assert!(roof_tasks > 0, "no roof task in seed 0");
+}
+
+fn aerial_of(p: &Problem) -> usize {
+    p.species().iter().position(|s| s.name == "aerial").unwrap()
 }

@@ -122,8 +122,8 @@ fn the_search_answers_verify_and_never_beat_the_first_backwards() {
 }
 
 /// On 50 problems of 3 robots x 8 tasks (the gap benchmark's form), the
-/// search with a few hundred iterations finds the exact solver's proven
-/// optimum on most.
+/// LNS, run until it stalls, finds the exact solver's proven optimum on
+/// most (45 when measured; the misses are 0.3 % to 6.7 % above).
 #[test]
 fn the_search_finds_most_proven_optima_of_small_problems() {
     let (mut optimal, mut proven) = (0, 0);
@@ -140,7 +140,14 @@ fn the_search_finds_most_proven_optima_of_small_problems() {
         }
         proven += 1;
         let optimum = e.solution.makespan.unwrap();
-        let o = Solver::new(&p, improving(PlannerKind::Straight, 1600)).solve();
+        // The node limit ends the search continued under the incumbent,
+        // which would otherwise go on over the whole graph once the LNS
+        // has stalled: the LNS alone is tested.
+        let options = SolveOptions {
+            node_limit: Some(100),
+            ..improving(PlannerKind::Straight, 6400)
+        };
+        let o = Solver::new(&p, options).solve();
         let makespan = o.solution.makespan.unwrap();
         assert!(makespan >= optimum * (1.0 - 1e-9), "seed {seed}");
         optimal += usize::from(makespan <= optimum * (1.0 + 1e-9));

@@ -41,6 +41,7 @@ def solve(
     improve: Optional[float] = None,
     step: Optional[float] = None,
     seed: Optional[int] = None,
+    dive: Optional[bool] = None,
     progress: Optional[Callable[[Dict[str, Any]], None]] = None,
 ) -> _Document: ...
 def validate(problem: _Source) -> List[_Document]: ...

@@ -58,7 +58,12 @@ pub fn lower_bound(problem: &Problem) -> f64 {
     let path = critical_path(problem, |t| times[t]);
     let exec: Vec<f64> = times.iter().map(|&(_, e)| e).collect();
     let floor = path.max(load_bound(problem));
-    let work = workload_bound(problem, |_| &[], &exec, Effort::Problem, floor);
+    let work = workload_bound(
+        problem,
+        |_| &[],
+        &exec,
+        (Effort::Problem, floor, f64::INFINITY),
+    );
     floor.max(work)
 }
 
@@ -116,6 +121,14 @@ impl Prepared<'_, '_> {
     /// path is sound when travel times obey the triangle inequality
     /// (shortest paths).
     pub fn lower_bound(&self) -> f64 {
+        self.lower_bound_against(f64::INFINITY)
+    }
+
+    /// [`Prepared::lower_bound`] for pruning against an incumbent of
+    /// makespan `target`: it reaches `target` exactly when
+    /// [`Prepared::lower_bound`] does (the two are equal below it), and
+    /// spares the work that cannot decide that.
+    pub fn lower_bound_against(&self, target: f64) -> f64 {
         let inst = &self.0;
         let problem = inst.s.problem;
         let times: Vec<(f64, f64)> = (0..problem.tasks().len())
@@ -140,7 +153,8 @@ impl Prepared<'_, '_> {
         let path = critical_path(problem, |t| times[t]);
         let exec: Vec<f64> = times.iter().map(|&(_, e)| e).collect();
         let floor = path.max(load_bound(problem)).max(inst.s.problem_bound());
-        let work = workload_bound(problem, |t| inst.members(t), &exec, Effort::Node, floor);
+        let effort = (Effort::Node, floor, target);
+        let work = workload_bound(problem, |t| inst.members(t), &exec, effort);
         floor.max(work)
     }
 }

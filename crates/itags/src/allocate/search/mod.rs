@@ -3,26 +3,26 @@
 
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 use serde::Serialize;
 
+use incumbent::{least_members, Incumbent, GREEDY_AFTER};
+
+mod improve;
+mod incumbent;
+mod limits;
+
 use super::children::{children, schedule_children, timed, Expansion, Makespan};
 use super::heuristics::{apr_of, nsq, tetaq};
-use super::lns::{lns, LnsParams};
 use super::load::Load;
 use super::nodes::{member_hash, Expanded, Node, Origin, Seen, NODE_BYTES, SEEN_BYTES};
 use super::reach::{reachability, Reach};
 use super::{
-    time_limit_reached, Evaluate, FoundBy, ImproveStats, Progress, SearchOptions, SearchOutcome,
-    SearchStats,
+    time_limit_reached, Evaluate, FoundBy, Progress, SearchOptions, SearchOutcome, SearchStats,
 };
-use crate::bytes::{bytes_text, resident_bytes};
 use crate::motion::Motion;
-use crate::problem::ranges;
-use crate::problem::traits::{
-    task_mismatch, task_mismatch_with, total_required, trait_mismatch, unmet,
-};
+use crate::problem::traits::{task_mismatch, task_mismatch_with, total_required, trait_mismatch};
 use crate::problem::{Algorithm, Allocation, PlannerKind, Problem, RobotId, TaskId};
 use crate::schedule::solution::{solution_file, unsolved_file};
 use crate::schedule::{lower_bound, Schedule, Scheduler};
@@ -127,46 +127,6 @@ enum Next {
     Node(Allocation, Option<Schedule>, u64, f64),
 }
 
-/// Expansions past twice the least number of members a solution has after
-/// which the TETAQ search, still without an answer, starts the greedy dive.
-const GREEDY_AFTER: u64 = 100;
-/// Expansions the greedy dive may take (it needs about one per member).
-const GREEDY_NODES: u64 = 20_000;
-
-/// The best allocation that meets every task found so far, and by what.
-struct Incumbent {
-    alloc: Allocation,
-    schedule: Schedule,
-    by: FoundBy,
-}
-
-/// A lower bound on the members of any allocation that meets every task:
-/// per task, the most over its traits of the fewest robots that bring it,
-/// the strongest first.
-fn least_members(problem: &Problem) -> u64 {
-    let (y, q) = (problem.desired_traits(), problem.robot_traits());
-    let mut total = 0;
-    for t in 0..problem.tasks().len() {
-        let mut most = 0;
-        for u in (0..problem.traits().len()).filter(|&u| y.get(t, u) > 0.0) {
-            let mut have: Vec<f64> = (0..problem.robots().len()).map(|r| q.get(r, u)).collect();
-            have.sort_by(|a, b| b.total_cmp(a));
-            let mut sum = 0.0;
-            let fewest = have
-                .iter()
-                .take_while(|&&v| {
-                    let short = unmet(y.get(t, u), sum) > 0.0;
-                    sum += v;
-                    short
-                })
-                .count();
-            most = most.max(fewest as u64);
-        }
-        total += most;
-    }
-    total
-}
-
 /// How an iteration of the search ended the run.
 pub(super) type Ending = (Status, Option<String>, Option<(Allocation, Schedule)>);
 
@@ -253,120 +213,6 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
         let why =
             "every allocation that meets the traits was pruned: some move a robot needs is impossible";
         (Status::Infeasible, Some(why.to_string()), None)
-    }
-
-    /// A limit ended the search (None: an improvement budget, which
-    /// cannot happen here): the best allocation that meets every task
-    /// found by then is the answer, else there is none.
-    fn at_limit(&mut self, why: Option<String>) -> Ending {
-        match self.best.take() {
-            Some(best) => {
-                self.stats.stopped_by = why;
-                self.stats.found_by = Some(best.by);
-                (Status::Solved, None, Some((best.alloc, best.schedule)))
-            }
-            None => (Status::Limit, why, None),
-        }
-    }
-
-    /// `found`, or the incumbent if that is better; `stats.found_by` says
-    /// which.
-    fn best_of(&mut self, found: (Allocation, Schedule), by: FoundBy) -> (Allocation, Schedule) {
-        match self.best.take() {
-            Some(best) if best.schedule.makespan < found.1.makespan => {
-                self.stats.found_by = Some(best.by);
-                (best.alloc, best.schedule)
-            }
-            _ => {
-                self.stats.found_by = Some(by);
-                found
-            }
-        }
-    }
-
-    /// Whether an incumbent exists that no allocation adding robots to
-    /// `alloc` can beat (its lower bound is no less); counted as pruned.
-    fn beaten(&mut self, alloc: &Allocation) -> bool {
-        let Some(best) = self.best.as_ref().map(|b| b.schedule.makespan) else {
-            return false;
-        };
-        let scheduler = &self.scheduler;
-        let bound = timed(&mut self.scheduling, || {
-            scheduler.prepare(alloc).map(|p| p.lower_bound())
-        });
-        let beaten = bound.is_ok_and(|b| b >= best * (1.0 - 1e-9));
-        self.stats.pruned_bound += u64::from(beaten);
-        beaten
-    }
-
-    /// Whether a tenth of the time limit has gone by with no allocation
-    /// that meets every task in hand.
-    fn long_without_answer(&self) -> bool {
-        !self.greedy_tried
-            && self.best.is_none()
-            && self
-                .options
-                .time_limit
-                .is_some_and(|l| self.clock.elapsed() >= l / 10)
-    }
-
-    /// The greedy dive, once, when the TETAQ search has gone long without
-    /// an answer: a search at alpha 0 (APR first, ties by makespan) that
-    /// goes straight down to an allocation meeting every task. Its answer
-    /// becomes the incumbent, which then prunes the search.
-    fn greedy(&mut self) {
-        let o = self.options;
-        if self.greedy_tried || !o.dive || o.sequential || o.alpha == 0.0 {
-            return;
-        }
-        self.greedy_tried = true;
-        let elapsed = self.clock.elapsed();
-        let left = self
-            .options
-            .node_limit
-            .map(|n| n.saturating_sub(self.stats.expanded));
-        let options = SearchOptions {
-            alpha: 0.0,
-            improve: None,
-            time_limit: self.options.time_limit.map(|l| l.saturating_sub(elapsed)),
-            node_limit: Some(left.map_or(GREEDY_NODES, |n| n.min(GREEDY_NODES))),
-            ..self.options.clone()
-        };
-        let started = Instant::now();
-        // A function pointer, not a closure: one instance of `run` for the
-        // dive whatever the caller's progress type.
-        let quiet: fn(&Progress) = |_| {};
-        let outcome = run(self.problem, self.motion, &options, started, quiet);
-        // Its work counts as the search's, against the node limit too.
-        let dive = &outcome.stats;
-        self.scheduling += dive.scheduling_seconds;
-        self.stats.expanded += dive.expanded;
-        self.stats.generated += dive.generated;
-        self.stats.evaluated += dive.evaluated;
-        self.stats.estimated += dive.estimated;
-        self.stats.duplicates += dive.duplicates;
-        self.stats.pruned_motion += dive.pruned_motion;
-        if let Some((alloc, schedule)) = outcome.found {
-            self.offer(alloc, schedule, FoundBy::Greedy);
-        }
-    }
-
-    /// A scheduled allocation that meets every task: the incumbent if it
-    /// beats the one in hand.
-    fn offer(&mut self, alloc: Allocation, schedule: Schedule, by: FoundBy) {
-        if self
-            .best
-            .as_ref()
-            .is_some_and(|b| b.schedule.makespan <= schedule.makespan)
-        {
-            return;
-        }
-        self.incumbent = Some(schedule.makespan);
-        self.best = Some(Incumbent {
-            alloc,
-            schedule,
-            by,
-        });
     }
 
     /// The empty allocation (scheduled for ITAGS), into the open list.
@@ -519,215 +365,6 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
         });
     }
 
-    /// The first solution, improved for `options.improve` within the time
-    /// limit (unchanged without it): by the local search, then by the
-    /// search itself, going on with every node pruned whose lower bound
-    /// cannot beat the incumbent, each better solution it finds improved
-    /// locally in turn. Stopped by a limit, the answer is the best found by
-    /// then, and `stopped_by` names the limit.
-    fn improve(&mut self, first: (Allocation, Schedule)) -> (Allocation, Schedule) {
-        let Some(budget) = self.options.improve else {
-            return first;
-        };
-        // At most the longest solver time there is, so that it stays an
-        // instant (a library caller may pass Duration::MAX).
-        let budget = budget.min(Duration::from_secs_f64(ranges::SECONDS));
-        let end = Instant::now() + budget;
-        let by_limit = self.deadline.at().is_some_and(|l| l <= end);
-        let deadline = self.deadline.until(end);
-        // Expansions stop at the budget too.
-        self.deadline = deadline.clone();
-        let mut report = ImproveStats {
-            first_makespan: first.1.makespan,
-            ..ImproveStats::default()
-        };
-        let mut best = self.local(first, &deadline, &mut report);
-        let stop = loop {
-            self.incumbent = Some(best.1.makespan);
-            if let Some(n) = self.options.improve_iterations {
-                if report.lns_iterations >= n {
-                    break Some(format!("iteration limit of {n} LNS iterations reached"));
-                }
-            }
-            if deadline.passed() {
-                let limit = by_limit || deadline.cancelled();
-                break limit.then(|| self.limit_before_expanding()).flatten();
-            }
-            let (alloc, schedule, hash, mismatch) = match self.next() {
-                Next::Empty => {
-                    report.improve_converged = true;
-                    break None;
-                }
-                Next::Limit(why) => break Some(why),
-                Next::Skip => continue,
-                Next::Node(alloc, schedule, hash, mismatch) => (alloc, schedule, hash, mismatch),
-            };
-            let scheduler = &self.scheduler;
-            let bound = timed(&mut self.scheduling, || {
-                scheduler.prepare(&alloc).map(|p| p.lower_bound())
-            });
-            match bound {
-                Err(_) => {
-                    self.stats.pruned_motion += 1;
-                    continue;
-                }
-                Ok(b) if b >= best.1.makespan * (1.0 - 1e-9) => {
-                    self.stats.pruned_bound += 1;
-                    continue;
-                }
-                Ok(_) => {}
-            }
-            if mismatch <= 0.0 {
-                let found = self.complete(alloc, schedule);
-                if let Some(found) = found.filter(|f| f.1.makespan < best.1.makespan * (1.0 - 1e-9))
-                {
-                    report.improvements += 1;
-                    report.last_improvement_seconds = Some(self.clock.elapsed().as_secs_f64());
-                    self.stats.found_by = Some(FoundBy::Tetaq);
-                    best = self.local(found, &deadline, &mut report);
-                }
-                continue;
-            }
-            if let Err(why) = self.grow(alloc, schedule, hash) {
-                break why;
-            }
-        };
-        self.stats.stopped_by = stop;
-        self.stats.improvement = Some(report);
-        best
-    }
-
-    /// `found` improved by the large neighbourhood search until `deadline`
-    /// (or its iteration limit); what it did goes into `report`.
-    fn local(
-        &mut self,
-        found: (Allocation, Schedule),
-        deadline: &Deadline,
-        report: &mut ImproveStats,
-    ) -> (Allocation, Schedule) {
-        let (clock, iterations) = (self.clock, self.options.tabu.iterations);
-        let seed = self.options.seed;
-        let (progress, mut last_report) = (&mut self.progress, self.last_report);
-        let stats = &self.stats;
-        let scheduler = &self.scheduler;
-        let open = self.open.len() as u64;
-        let mut tell = |m: f64| {
-            if last_report.elapsed().as_secs_f64() >= 0.25 {
-                last_report = Instant::now();
-                progress(&Progress {
-                    seconds: clock.elapsed().as_secs_f64(),
-                    expanded: stats.expanded,
-                    generated: stats.generated,
-                    open,
-                    best_apr: 0.0,
-                    incumbent: Some(m),
-                });
-            }
-        };
-        tell(found.1.makespan);
-        let params = LnsParams {
-            seed,
-            tabu: iterations,
-            iterations: (self.options.improve_iterations)
-                .map(|n| n.saturating_sub(report.lns_iterations)),
-        };
-        let out = timed(&mut self.scheduling, || {
-            lns(scheduler, params, found, clock, deadline, tell)
-        });
-        self.last_report = last_report;
-        report.improvements += out.improvements;
-        report.lns_iterations += out.iterations;
-        report.lns_accepted += out.accepted;
-        report.improve_evaluated += out.evaluated;
-        report.lns_stalls += u64::from(out.stalled);
-        if out.improvements > 0 {
-            self.stats.found_by = Some(FoundBy::Improve);
-        }
-        if out.last.is_some() {
-            report.last_improvement_seconds = out.last;
-        }
-        (out.alloc, out.schedule)
-    }
-
-    /// The cancel flag, the time and node limits, checked as each node is
-    /// popped.
-    fn limit_before_expanding(&self) -> Option<String> {
-        if self.deadline.cancelled() {
-            return Some(CANCELLED.to_string());
-        }
-        if let Some(limit) = self.options.time_limit {
-            if self.clock.elapsed() >= limit {
-                return Some(time_limit_reached(limit));
-            }
-        }
-        if self
-            .options
-            .node_limit
-            .is_some_and(|n| self.stats.expanded >= n)
-        {
-            let n = self.stats.expanded;
-            return Some(format!("node limit of {n} expansions reached"));
-        }
-        None
-    }
-
-    /// The memory and open-list limits, checked after each expansion.
-    fn limit_after_expanding(&self) -> Option<String> {
-        let (open, seen) = (self.open.len(), self.seen.len());
-        if let Some(limit) = self.options.memory_limit.filter(|&n| self.memory > n) {
-            return Some(format!(
-                "memory limit of {} reached: the search holds {} ({open} open nodes, {seen} allocations seen)",
-                bytes_text(limit),
-                bytes_text(self.memory),
-            ));
-        }
-        if let Some(limit) = self.options.resident_limit {
-            // What the next expansion may add at once when the open list or
-            // the seen table grows (both double), so the process does not
-            // overshoot the limit in between two checks.
-            let ahead = self.growth_ahead(self.last_generated);
-            if let Some(r) = resident_bytes().filter(|&r| r.saturating_add(ahead) > limit) {
-                let growth = if r > limit {
-                    String::new()
-                } else {
-                    format!(
-                        ", and growing its tables would take {} more",
-                        bytes_text(ahead)
-                    )
-                };
-                return Some(format!(
-                    "memory limit of {} reached: the process holds {}{growth} ({open} open nodes, {seen} allocations seen)",
-                    bytes_text(limit),
-                    bytes_text(r),
-                ));
-            }
-        }
-        if self
-            .options
-            .open_limit
-            .is_some_and(|n| self.open.len() as u64 > n)
-        {
-            let n = self.open.len();
-            return Some(format!("open list limit of {n} nodes reached"));
-        }
-        None
-    }
-
-    /// Bytes the open list's and the seen table's next growth would
-    /// allocate if `next` more nodes came (a growing table or heap briefly
-    /// holds its old and new storage both).
-    fn growth_ahead(&self, next: usize) -> u64 {
-        let mut extra = 0;
-        if self.open.len() + next > self.open.capacity() {
-            extra += 2 * self.open.capacity().max(next) as u64 * NODE_BYTES;
-        }
-        let table = &self.seen.first;
-        if table.len() + next > table.capacity() {
-            extra += 2 * table.capacity().max(next) as u64 * SEEN_BYTES;
-        }
-        extra
-    }
-
     /// An allocation whose traits are met: a solution once it has a (final,
     /// improved) schedule; None (pruned) when it has none.
     fn complete(
@@ -766,63 +403,9 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
             schedule: None,
             hash,
         });
-        let (expanded, problem) = (&self.expanded, self.problem);
-        let alloc = &expanded[index as usize].alloc;
-        let mut candidates = Vec::new();
-        // ITAGS_S stays blind to motion, as the paper's is: it learns that
-        // a robot cannot get to a task only when it schedules.
-        let reach = self.reach.as_ref().filter(|_| !self.options.sequential);
-        let can = |t: TaskId, r: RobotId| reach.is_none_or(|c| c.can(t.index(), r));
-        for (t, r) in children(problem, alloc, can) {
-            let origin = Origin {
-                parent: index,
-                task: t.0,
-                robot: r.0,
-            };
-            let same = |o: Origin| o.allocation(expanded, problem) == alloc.with(t, r);
-            if !self.seen.insert(hash ^ member_hash(t, r), origin, same) {
-                self.stats.duplicates += 1;
-                continue;
-            }
-            self.memory += SEEN_BYTES;
-            candidates.push((t, r));
-        }
-        self.stats.generated += candidates.len() as u64;
-        self.last_generated = candidates.len();
+        let candidates = self.new_children(index, hash);
         let alloc = &self.expanded[index as usize].alloc;
-        let rows: Vec<f64> = (0..problem.tasks().len())
-            .map(|t| task_mismatch(problem, alloc, TaskId::from(t)))
-            .collect();
-        // Summed afresh over the rows (not updated) so that a met allocation
-        // is exactly 0; only row t differs from the parent's.
-        let mismatches: Vec<f64> = candidates
-            .iter()
-            .map(|&(t, r)| {
-                let row = task_mismatch_with(problem, alloc, t, r);
-                let rows = rows.iter().enumerate();
-                rows.map(|(i, &v)| if i == t.index() { row } else { v })
-                    .sum()
-            })
-            .collect();
-        // Under each child's makespan, the work no completion can spare a
-        // robot; for ITAGS_S, whose children have no makespan, ties of APR
-        // go to the child whose new member has least to do.
-        let (floors, loads): (Vec<f64>, Vec<f64>) = match &self.load {
-            Some(load) => {
-                let busy = load.busy(problem, alloc);
-                let of = |&(t, r): &(TaskId, RobotId)| {
-                    let floor = load.with(problem, &busy, t, r);
-                    let own = if self.options.sequential {
-                        load.own(problem, &busy, t, r)
-                    } else {
-                        0.0
-                    };
-                    (floor, own)
-                };
-                candidates.iter().map(of).unzip()
-            }
-            None => (vec![0.0; candidates.len()], vec![0.0; candidates.len()]),
-        };
+        let (mismatches, floors, loads) = self.child_keys(alloc, &candidates);
         let key = |i: usize, makespan: f64| self.key(mismatches[i], makespan.max(floors[i]));
         let mut scheduling = 0.0;
         let deadline = self.deadline.clone();
@@ -872,21 +455,77 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
         true
     }
 
-    /// The child of expanded node `parent` (whose schedule is `from`) with
-    /// `robot` on `task`, which meets every task: scheduled as it is when
-    /// popped, offered as the incumbent.
-    fn offer_child(&mut self, parent: u32, from: &Schedule, task: TaskId, robot: RobotId) {
-        let alloc = &self.expanded[parent as usize].alloc;
-        let scheduler = &self.scheduler;
-        let child = timed(&mut self.scheduling, || {
-            scheduler
-                .prepare(alloc)
-                .and_then(|p| p.child(from, robot, task, 0))
-        });
-        if let Ok(schedule) = child {
-            let alloc = alloc.with(task, robot);
-            self.offer(alloc, schedule, FoundBy::Tetaq);
+    /// The children of expanded node `index` (allocation hash `hash`) not
+    /// seen before, entered in the seen set and counted.
+    fn new_children(&mut self, index: u32, hash: u64) -> Vec<(TaskId, RobotId)> {
+        let (expanded, problem) = (&self.expanded, self.problem);
+        let alloc = &expanded[index as usize].alloc;
+        let mut candidates = Vec::new();
+        // ITAGS_S stays blind to motion, as the paper's is: it learns that
+        // a robot cannot get to a task only when it schedules.
+        let reach = self.reach.as_ref().filter(|_| !self.options.sequential);
+        let can = |t: TaskId, r: RobotId| reach.is_none_or(|c| c.can(t.index(), r));
+        for (t, r) in children(problem, alloc, can) {
+            let origin = Origin {
+                parent: index,
+                task: t.0,
+                robot: r.0,
+            };
+            let same = |o: Origin| o.allocation(expanded, problem) == alloc.with(t, r);
+            if !self.seen.insert(hash ^ member_hash(t, r), origin, same) {
+                self.stats.duplicates += 1;
+                continue;
+            }
+            self.memory += SEEN_BYTES;
+            candidates.push((t, r));
         }
+        self.stats.generated += candidates.len() as u64;
+        self.last_generated = candidates.len();
+        candidates
+    }
+
+    /// Each child's trait mismatch, the floor under its makespan, and (for
+    /// ITAGS_S) its tie value.
+    fn child_keys(
+        &self,
+        alloc: &Allocation,
+        candidates: &[(TaskId, RobotId)],
+    ) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+        let problem = self.problem;
+        let rows: Vec<f64> = (0..problem.tasks().len())
+            .map(|t| task_mismatch(problem, alloc, TaskId::from(t)))
+            .collect();
+        // Summed afresh over the rows (not updated) so that a met allocation
+        // is exactly 0; only row t differs from the parent's.
+        let mismatches: Vec<f64> = candidates
+            .iter()
+            .map(|&(t, r)| {
+                let row = task_mismatch_with(problem, alloc, t, r);
+                let rows = rows.iter().enumerate();
+                rows.map(|(i, &v)| if i == t.index() { row } else { v })
+                    .sum()
+            })
+            .collect();
+        // Under each child's makespan, the work no completion can spare a
+        // robot; for ITAGS_S, whose children have no makespan, ties of APR
+        // go to the child whose new member has least to do.
+        let (floors, loads): (Vec<f64>, Vec<f64>) = match &self.load {
+            Some(load) => {
+                let busy = load.busy(problem, alloc);
+                let of = |&(t, r): &(TaskId, RobotId)| {
+                    let floor = load.with(problem, &busy, t, r);
+                    let own = if self.options.sequential {
+                        load.own(problem, &busy, t, r)
+                    } else {
+                        0.0
+                    };
+                    (floor, own)
+                };
+                candidates.iter().map(of).unzip()
+            }
+            None => (vec![0.0; candidates.len()], vec![0.0; candidates.len()]),
+        };
+        (mismatches, floors, loads)
     }
 
     /// A child into the open list, keyed by TETAQ (ITAGS) or APR (ITAGS_S);
