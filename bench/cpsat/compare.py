@@ -113,8 +113,10 @@ def one_method(itags, name, cmd, problem, solution):
     }
 
 
-def compare_one(args, itags, problem, budget, out_dir):
-    """Both methods on one problem at one budget: a result record."""
+def compare_one(args, itags, problem, budget, out_dir, earlier=None):
+    """Both methods on one problem at one budget: a result record. With
+    `earlier` (CP-SAT's fields of an earlier record of the same problem and
+    budget), CP-SAT is not run again."""
     # The folder's name too: sets generated apart share file names.
     stem = f"{Path(problem).parent.name}-{Path(problem).stem}-b{budget:g}"
     s_itags = out_dir / f"{stem}.itags.json"
@@ -124,11 +126,26 @@ def compare_one(args, itags, problem, budget, out_dir):
         itags, "solve", str(problem), "--planner", "straight", "--improve", f"{budget:g}",
         "--time-limit", f"{budget + args.margin:g}", "--seed", str(args.seed), "-o", str(s_itags),
     ], problem, s_itags))
+    if earlier is not None:
+        record.update(earlier)
+        return record
     record.update(one_method(itags, "cpsat", [
         sys.executable, str(HERE / "model.py"), str(problem), "--time-limit", f"{budget:g}",
         "--workers", str(args.workers), "--seed", str(args.seed), "-o", str(s_cpsat),
     ], problem, s_cpsat))
     return record
+
+
+def cpsat_records(path):
+    """CP-SAT's fields of each record of a results file, by (size, instance,
+    budget)."""
+    found = {}
+    for line in Path(path).read_text().splitlines():
+        if line:
+            r = json.loads(line)
+            key = (r["size"], r["instance"], float(r["budget"]))
+            found[key] = {k: v for k, v in r.items() if k.startswith("cpsat_")}
+    return found
 
 
 def winner(r):
@@ -210,6 +227,8 @@ def parse_args(argv):
     p.add_argument("--out-dir", help="where the solutions go (default: a temporary folder)")
     p.add_argument("--results", help="JSON-lines file of the raw results (default: OUT_DIR/results.jsonl)")
     p.add_argument("--table-from", help="print the tables of a results file and run nothing")
+    p.add_argument("--cpsat-from", help="take CP-SAT's results from this earlier results file (the same "
+                   "problems and budgets) and run itags only: to compare a new itags with the same CP-SAT runs")
     args = p.parse_args(argv)
     try:
         args.budgets = [float(b) for b in args.budgets.split(",")]
@@ -234,10 +253,19 @@ def main(argv=None):
     out_dir.mkdir(parents=True, exist_ok=True)
     results = Path(args.results or out_dir / "results.jsonl")
     records = []
+    reused = cpsat_records(args.cpsat_from) if args.cpsat_from else None
     with results.open("w") as log:
         for budget in args.budgets:
             for problem in problem_files(args.problems):
-                r = compare_one(args, itags, problem, budget, out_dir)
+                earlier = None
+                if reused is not None:
+                    key = (size_label(problem), Path(problem).stem, float(budget))
+                    if key not in reused:
+                        print(f"--cpsat-from {args.cpsat_from}: no record of {problem} at {budget:g} s",
+                              file=sys.stderr)
+                        return 2
+                    earlier = reused[key]
+                r = compare_one(args, itags, problem, budget, out_dir, earlier)
                 records.append(r)
                 log.write(json.dumps(r) + "\n")
                 log.flush()

@@ -86,6 +86,26 @@ def test_solve_is_byte_identical_to_the_command_line():
         assert without_times(got) == without_times(expected), (name, args)
 
 
+def test_dive_false_is_no_dive_and_the_dive_answers_a_stalled_search(tmp_path):
+    # Seed 6 of the emergency domain on the RoboCup test map stalls at
+    # alpha 0.5 (docs/solving.md): within 400 expansions only the greedy
+    # dive finds an answer, so turning it off leaves none.
+    map_file = EXAMPLES / "maps" / "robocup-test" / "map.gml"
+    problem = tmp_path / "em6.json"
+    cli("generate", "emergency", "--seed", "6", "--map", map_file, "-o", problem)
+    limit = ["--node-limit", "400"]
+    with_dive = itags.solve(problem, node_limit=400)
+    assert with_dive["status"] == "solved"
+    assert with_dive["stats"]["found_by"] == "greedy"
+    assert itags.verify(problem, with_dive) == []
+    without = itags.solve(problem, node_limit=400, dive=False)
+    assert without["status"] == "limit"
+    assert "makespan" not in without
+    expected = cli("solve", problem, *limit, "--no-dive", check=False)
+    assert expected.returncode == 3
+    assert without_times(itags.to_json(without)) == without_times(expected.stdout)
+
+
 def test_generate_is_byte_identical_to_the_command_line():
     for domain in ["icra2021", "emergency", "mrta"]:
         expected = cli("generate", domain, "--seed", "7").stdout

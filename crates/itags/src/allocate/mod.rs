@@ -308,9 +308,13 @@ pub struct ImproveStats {
     pub lns_iterations: u64,
     /// Of those, candidates accepted (late acceptance).
     pub lns_accepted: u64,
-    /// Times the large neighbourhood search stopped because its best had
-    /// stopped improving (the ITAGS search then went on).
+    /// Epochs of the large neighbourhood search that ended because their
+    /// best had stopped improving (the ITAGS search then went on).
     pub lns_stalls: u64,
+    /// Epochs of the large neighbourhood search: one on the first answer,
+    /// one on each better answer the continued search finds, and one every
+    /// 256 of its expansions.
+    pub lns_epochs: u64,
 }
 
 /// What the exact solver (`--algorithm exact`) did.

@@ -12,13 +12,19 @@ use crate::problem::Allocation;
 use crate::schedule::Schedule;
 use crate::stop::Deadline;
 
+/// Expansions of the continued search between two epochs of the large
+/// neighbourhood search: after one stalls, the search gets these, then the
+/// LNS starts again from the best with fresh random streams.
+const EPOCH_EXPANSIONS: u64 = 256;
+
 impl<F: FnMut(&Progress)> Search<'_, F> {
     /// The first solution, improved for `options.improve` within the time
-    /// limit (unchanged without it): by the local search, then by the
-    /// search itself, going on with every node pruned whose lower bound
-    /// cannot beat the incumbent, each better solution it finds improved
-    /// locally in turn. Stopped by a limit, the answer is the best found by
-    /// then, and `stopped_by` names the limit.
+    /// limit (unchanged without it): by the large neighbourhood search,
+    /// then by the search itself, going on with every node pruned whose
+    /// lower bound cannot beat the incumbent, each better solution it finds
+    /// improved by the LNS in turn, and a new epoch of the LNS every
+    /// [`EPOCH_EXPANSIONS`] expansions. Stopped by a limit, the answer is
+    /// the best found by then, and `stopped_by` names the limit.
     pub(super) fn improve(&mut self, first: (Allocation, Schedule)) -> (Allocation, Schedule) {
         let Some(budget) = self.options.improve else {
             return first;
@@ -36,6 +42,7 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
             ..ImproveStats::default()
         };
         let mut best = self.local(first, &deadline, &mut report);
+        let mut since_epoch = 0;
         let stop = loop {
             self.incumbent = Some(best.1.makespan);
             if let Some(n) = self.options.improve_iterations {
@@ -81,11 +88,17 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
                     report.last_improvement_seconds = Some(self.clock.elapsed().as_secs_f64());
                     self.stats.found_by = Some(FoundBy::Tetaq);
                     best = self.local(found, &deadline, &mut report);
+                    since_epoch = 0;
                 }
                 continue;
             }
             if let Err(why) = self.grow(alloc, schedule, hash) {
                 break why;
+            }
+            since_epoch += 1;
+            if since_epoch >= EPOCH_EXPANSIONS {
+                best = self.local(best, &deadline, &mut report);
+                since_epoch = 0;
             }
         };
         self.stats.stopped_by = stop;
@@ -121,8 +134,11 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
             }
         };
         tell(found.1.makespan);
+        // Each epoch its own streams, a function of the seed alone.
+        let epoch = report.lns_epochs;
+        report.lns_epochs += 1;
         let params = LnsParams {
-            seed,
+            seed: seed ^ epoch.wrapping_mul(0xD1B5_4A32_D192_ED03),
             tabu: iterations,
             iterations: (self.options.improve_iterations)
                 .map(|n| n.saturating_sub(report.lns_iterations)),
