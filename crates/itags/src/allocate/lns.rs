@@ -106,15 +106,15 @@ fn stream(seed: u64, index: usize) -> u64 {
     z ^ (z >> 31)
 }
 
-/// Improves `start` until `deadline` or the iteration limit; `found` hears
-/// of each better solution's makespan.
+/// Improves `start` until `deadline` or the iteration limit; `tick` hears
+/// the best makespan after every round (for progress reports).
 pub(super) fn lns(
     scheduler: &Scheduler,
     params: LnsParams,
     start: (Allocation, Schedule),
     clock: Instant,
     deadline: &Deadline,
-    mut found: impl FnMut(f64),
+    mut tick: impl FnMut(f64),
 ) -> LnsOutcome {
     let ruins = Ruins::new(scheduler.problem());
     let threads = rayon::current_num_threads().max(1);
@@ -163,8 +163,8 @@ pub(super) fn lns(
             out.improvements += 1;
             gained = rounds;
             out.last = Some(clock.elapsed().as_secs_f64());
-            found(out.schedule.makespan);
         }
+        tick(out.schedule.makespan);
         for w in &mut walkers {
             if w.idle >= RESTART_IDLE && w.best.1.makespan > out.schedule.makespan {
                 w.restart((out.alloc.clone(), out.schedule.clone()));
