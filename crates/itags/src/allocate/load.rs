@@ -63,9 +63,7 @@ impl Load {
                 .max(busy.per[robot.index()] + work(problem, task, robot))
         }
     }
-}
 
-impl Load {
     /// What `robot` has to do once on `task`: its unavoidable work under
     /// `busy`'s allocation plus the task's, and the straight way from its
     /// start to the task (ITAGS_S's tie-break).

@@ -175,8 +175,9 @@ impl<'a> Scheduler<'a> {
         self.problem
     }
 
-    /// [`lower_bound`] of the problem, computed on first use.
-    fn problem_bound(&self) -> f64 {
+    /// [`lower_bound`] of the problem, computed on first use (once for the
+    /// search's statistics and every node's bound).
+    pub(crate) fn problem_bound(&self) -> f64 {
         *self.bound.get_or_init(|| lower_bound(self.problem))
     }
 

@@ -25,7 +25,7 @@ use crate::motion::Motion;
 use crate::problem::traits::{task_mismatch, task_mismatch_with, total_required, trait_mismatch};
 use crate::problem::{Algorithm, Allocation, PlannerKind, Problem, RobotId, TaskId};
 use crate::schedule::solution::{solution_file, unsolved_file};
-use crate::schedule::{lower_bound, Schedule, Scheduler};
+use crate::schedule::{Schedule, Scheduler};
 use crate::solution::Status;
 use crate::stop::{Deadline, CANCELLED};
 
@@ -44,7 +44,7 @@ pub(super) fn run(
         motion,
         stats: SearchStats {
             makespan_best: scheduler.best_makespan(),
-            lower_bound: lower_bound(problem),
+            lower_bound: scheduler.problem_bound(),
             makespan_worst: scheduler.worst_makespan(),
             best_apr: 1.0,
             ..SearchStats::default()
