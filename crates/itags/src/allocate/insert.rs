@@ -1,8 +1,9 @@
 //! Recreate by best insertion: tasks that lack coalitions get one, a task
 //! at a time, each coalition built robot by robot into the schedule of the
 //! rest. Used by the large neighbourhood search (`lns.rs`) to repair a
-//! ruined allocation, and from the empty allocation as a cheap first
-//! answer.
+//! ruined allocation; from the empty allocation it gives a first answer
+//! (`insertion_from_empty`), which only the tests and the `improve` bench
+//! use so far: `solve` starts from ITAGS's answer.
 //!
 //! A robot is added to a task as [`Prepared::child`] adds it: at the best
 //! place of its sequence in the current task order. The robots worth trying
