@@ -6,7 +6,7 @@
 mod common;
 
 use common::verify::*;
-use itags::solution::verify::{Rule, TIME_TOLERANCE};
+use itags::solution::verify::{tolerance, Rule};
 use serde_json::{json, Value};
 
 // ---------------------------------------------------------------------------
@@ -96,8 +96,8 @@ fn slack_is_allowed_and_the_tolerance_absorbs_rounding() {
     // Waiting is fine: f1 leaves late and dawdles, carry runs long.
     leg(&mut s, "f1", 0)["depart"] = json!(1);
     leg(&mut s, "f1", 0)["arrive"] = json!(14);
-    // pick ends a hair early: 10 - 1e-9 is within 1e-6.
-    task(&mut s, "pick")["end"] = json!(10.0 - TIME_TOLERANCE * 1e-3);
+    // pick ends a hair early, within the tolerance at 10 s.
+    task(&mut s, "pick")["end"] = json!(10.0 - 0.5 * tolerance(&[10.0]));
     expect_valid(&p, &s);
 }
 
@@ -414,4 +414,151 @@ fn every_violation_displays_its_rule() {
     for x in &v {
         assert!(x.to_string().starts_with(&format!("{}: ", x.rule.name())));
     }
+}
+
+// ---------------------------------------------------------------------------
+// Exact at every scale: solver answers on problems moved far from the
+// origin and stretched in time verify, and any one of their times or
+// points moved by a millisecond or a millimetre the wrong way does not.
+
+/// `v` with every `[x, y]` moved by (`offset`, `offset`) and every task
+/// duration multiplied by `stretch`.
+fn moved(v: &mut Value, offset: f64, stretch: f64) {
+    match v {
+        Value::Array(items) if items.len() == 2 && items.iter().all(Value::is_number) => {
+            for c in items.iter_mut() {
+                *c = json!(c.as_f64().unwrap() + offset);
+            }
+        }
+        Value::Array(items) => items.iter_mut().for_each(|i| moved(i, offset, stretch)),
+        Value::Object(members) => {
+            for (key, value) in members.iter_mut() {
+                match (key.as_str(), value.as_f64()) {
+                    ("duration", Some(d)) => *value = json!(d * stretch),
+                    _ => moved(value, offset, stretch),
+                }
+            }
+        }
+        _ => {}
+    }
+}
+
+#[test]
+fn the_verifier_is_exact_at_every_scale() {
+    use itags::domain::random::RandomProblem;
+    use itags::{solve, SolveOptions, Status};
+    // Offsets up to the edge of the coordinate range (1e7 m), durations up
+    // to 6e6 s (the range ends at 1e7 s): clocks past 1e7 s.
+    let scales = [(0.0, 1.0), (1e4, 100.0), (1e6, 1e4), (9.9e6, 1e5)];
+    let delta = 1e-3;
+    let (mut solved, mut rejected, mut far) = (0, 0, 0);
+    for seed in 0..24u64 {
+        let params = RandomProblem {
+            robots: 2 + seed as usize % 4,
+            tasks: 3 + seed as usize % 6,
+            cells: [0, 4][seed as usize % 2],
+            ..RandomProblem::default()
+        };
+        let base = serde_json::to_value(params.generate(seed)).unwrap();
+        for &(offset, stretch) in &scales {
+            let mut v = base.clone();
+            moved(&mut v, offset, stretch);
+            let p = problem(&v);
+            // Long durations beside short moves leave the search many
+            // ties; a node limit ends it with its best answer.
+            let options = SolveOptions {
+                node_limit: Some(300),
+                ..SolveOptions::default()
+            };
+            let outcome = solve(&p, options);
+            if outcome.status != Status::Solved {
+                continue;
+            }
+            solved += 1;
+            let good = serde_json::to_value(&outcome.solution).unwrap();
+            let at = format!("seed {seed}, offset {offset}, stretch {stretch}");
+            assert!(
+                check(&p, &good).is_empty(),
+                "{at}: {}",
+                show(&check(&p, &good))
+            );
+            let makespan = good["makespan"].as_f64().unwrap();
+            far += usize::from(makespan > 1e7);
+            let worked: Vec<usize> = (0..good["tasks"].as_array().unwrap().len())
+                .filter(|&i| !good["tasks"][i]["coalition"].as_array().unwrap().is_empty())
+                .collect();
+            let legs: Vec<(usize, usize)> = good["robots"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .enumerate()
+                .flat_map(|(r, robot)| {
+                    let n = robot["legs"].as_array().unwrap().len();
+                    (0..n).map(move |k| (r, k))
+                })
+                .collect();
+            let i = worked[seed as usize % worked.len()];
+            let (r, k) = legs[seed as usize % legs.len()];
+            let robot = good["robots"][r]["name"].as_str().unwrap().to_string();
+            let add = |x: &Value, by: f64| json!(x.as_f64().unwrap() + by);
+            // Each mutation is one number moved the way that breaks a rule
+            // the answer meets exactly: the solver ends a task as early as
+            // its members allow, and a leg arrives as early as its path.
+            let mutations: Vec<(&str, Box<dyn Fn(&mut Value)>)> = vec![
+                (
+                    "end earlier",
+                    Box::new(|s| s["tasks"][i]["end"] = add(&s["tasks"][i]["end"], -delta)),
+                ),
+                (
+                    "start later",
+                    Box::new(|s| s["tasks"][i]["start"] = add(&s["tasks"][i]["start"], delta)),
+                ),
+                (
+                    "makespan later",
+                    Box::new(|s| s["makespan"] = add(&s["makespan"], delta)),
+                ),
+                (
+                    "makespan earlier",
+                    Box::new(|s| s["makespan"] = add(&s["makespan"], -delta)),
+                ),
+                (
+                    "arrive earlier",
+                    Box::new(|s| {
+                        let leg = &mut s["robots"][r]["legs"][k];
+                        leg["arrive"] = add(&leg["arrive"], -delta);
+                    }),
+                ),
+                (
+                    "leg ends beside the task",
+                    Box::new(|s| {
+                        let path = s["robots"][r]["legs"][k]["path"].as_array_mut().unwrap();
+                        let last = path.last_mut().unwrap();
+                        last[0] = add(&last[0], delta);
+                    }),
+                ),
+                (
+                    "execution starts beside the task",
+                    Box::new(|s| {
+                        let member = s["tasks"][i]["coalition"][0].as_str().unwrap().to_string();
+                        let path = &mut s["tasks"][i]["paths"][member.as_str()];
+                        path[0][1] = add(&path[0][1], -delta);
+                    }),
+                ),
+            ];
+            for (what, mutate) in &mutations {
+                let mut bad = good.clone();
+                mutate(&mut bad);
+                assert!(
+                    !check(&p, &bad).is_empty(),
+                    "{at}: {what} (task {i}, robot {robot} leg {k}) still verifies"
+                );
+                rejected += 1;
+            }
+        }
+    }
+    assert!(
+        solved >= 80 && far >= 10,
+        "{solved} solved, {far} past 1e7 s"
+    );
+    assert_eq!(rejected, 7 * solved);
 }

@@ -6,7 +6,7 @@
 use std::collections::BTreeMap;
 
 use super::rules::{Planned, Verifier};
-use super::{geq, names, near, num, pt, scale, Rule, TIME_TOLERANCE};
+use super::{geq, names, near, num, pt, tolerance, Rule};
 use crate::geometry::{polyline_length, Point};
 use crate::problem::{RobotId, TaskId};
 use crate::solution::file::{Leg, RobotPlan};
@@ -300,7 +300,7 @@ impl<'a> Verifier<'a> {
         let (what, species) = (&at.what, self.problem.robot_species(at.r));
         let need = length / species.speed;
         let took = arrive - depart;
-        if took < need - TIME_TOLERANCE * scale(&[depart, arrive, need]) {
+        if took < need - tolerance(&[depart, arrive, need]) {
             self.push(
                 Rule::Travel,
                 format!(

@@ -34,8 +34,12 @@
 //!
 //! # Times
 //!
-//! Times and lengths are compared with [`TIME_TOLERANCE`], relative to
-//! max(1, |value|) of the values compared; trait totals with
+//! Times, lengths and points are compared within [`tolerance`]: an
+//! absolute [`ABSOLUTE_TOLERANCE`] plus [`RELATIVE_TOLERANCE`] of the
+//! largest magnitude compared, a few thousand times what f64 rounding of
+//! the scheduler's sums can reach, and so a millisecond or a millimetre
+//! even at the edge of the documented ranges (docs/scheduling.md, "How
+//! exact the verifier is"); trait totals with
 //! [`TRAIT_TOLERANCE`](crate::problem::TRAIT_TOLERANCE).
 
 mod legs;
@@ -50,9 +54,26 @@ use crate::problem::{Problem, SpeciesId};
 use rules::Verifier;
 use space::SpaceCheck;
 
-/// Relative tolerance for times and lengths: `a` and `b` are equal when
-/// they differ by at most `TIME_TOLERANCE * max(1, |a|, |b|)`.
-pub const TIME_TOLERANCE: f64 = 1e-6;
+/// The absolute part of [`tolerance`], in seconds or metres.
+pub const ABSOLUTE_TOLERANCE: f64 = 1e-9;
+
+/// The relative part of [`tolerance`]: of the largest magnitude compared.
+pub const RELATIVE_TOLERANCE: f64 = 1e-12;
+
+/// How far apart times (or lengths, or coordinates) may be and still count
+/// as equal when `values` are compared: [`ABSOLUTE_TOLERANCE`] plus
+/// [`RELATIVE_TOLERANCE`] of the largest |value|. At a clock of 1e7 s that
+/// is 1e-5 s; f64 rounds such a clock to about 2e-9 s.
+///
+/// ```
+/// use itags::solution::verify::tolerance;
+/// assert!((tolerance(&[3.0, -2.0]) - (1e-9 + 3e-12)).abs() < 1e-24);
+/// assert!(tolerance(&[1.8e7]) < 1e-4);
+/// ```
+pub fn tolerance(values: &[f64]) -> f64 {
+    let largest = values.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    ABSOLUTE_TOLERANCE + RELATIVE_TOLERANCE * largest
+}
 
 /// How far (map units) a clearance may fall short of the robot's radius and
 /// still count as enough. The verifier's slack: looser than the motion
@@ -198,23 +219,19 @@ pub fn check_path(problem: &Problem, species: SpeciesId, path: &[Point]) -> Resu
 // ---------------------------------------------------------------------------
 // Numbers and comparisons.
 
-fn scale(values: &[f64]) -> f64 {
-    values.iter().fold(1.0f64, |m, v| m.max(v.abs()))
-}
-
-/// `a >= b` within the time tolerance.
+/// `a >= b` within the [`tolerance`].
 fn geq(a: f64, b: f64) -> bool {
-    a >= b - TIME_TOLERANCE * scale(&[a, b])
+    a >= b - tolerance(&[a, b])
 }
 
-/// `a == b` within the time tolerance.
+/// `a == b` within the [`tolerance`].
 fn eq(a: f64, b: f64) -> bool {
-    (a - b).abs() <= TIME_TOLERANCE * scale(&[a, b])
+    (a - b).abs() <= tolerance(&[a, b])
 }
 
-/// Whether two points coincide within the tolerance.
+/// Whether two points coincide within the [`tolerance`].
 fn near(p: Point, q: Point) -> bool {
-    p.distance(q) <= TIME_TOLERANCE * scale(&[p.x, p.y, q.x, q.y])
+    p.distance(q) <= tolerance(&[p.x, p.y, q.x, q.y])
 }
 
 /// A number for a message: as Rust prints it when short, else rounded to 9
