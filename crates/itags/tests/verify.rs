@@ -443,6 +443,9 @@ fn moved(v: &mut Value, offset: f64, stretch: f64) {
     }
 }
 
+/// One change to a solution document.
+type Mutation<'a> = Box<dyn Fn(&mut Value) + 'a>;
+
 #[test]
 fn the_verifier_is_exact_at_every_scale() {
     use itags::domain::random::RandomProblem;
@@ -504,7 +507,7 @@ fn the_verifier_is_exact_at_every_scale() {
             // Each mutation is one number moved the way that breaks a rule
             // the answer meets exactly: the solver ends a task as early as
             // its members allow, and a leg arrives as early as its path.
-            let mutations: Vec<(&str, Box<dyn Fn(&mut Value)>)> = vec![
+            let mutations: Vec<(&str, Mutation)> = vec![
                 (
                     "end earlier",
                     Box::new(|s| s["tasks"][i]["end"] = add(&s["tasks"][i]["end"], -delta)),
