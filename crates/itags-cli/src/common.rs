@@ -94,6 +94,14 @@ pub fn positive_seconds(text: &str) -> Result<f64, String> {
     itags::problem::ranges::positive_seconds(parsed).map(|_| parsed)
 }
 
+/// Seconds per baseline step, within `ranges::STEP` (a clap value parser).
+pub fn step(text: &str) -> Result<f64, String> {
+    let parsed = text
+        .parse::<f64>()
+        .map_err(|_| format!("{text:?} is not a number of seconds"))?;
+    itags::problem::ranges::step(parsed)
+}
+
 /// `N` or `LO..HI` (inclusive).
 pub fn range(text: &str, what: &str) -> Result<std::ops::RangeInclusive<usize>, String> {
     let bad = || format!("--{what} {text:?}: give N or LO..HI, e.g. 6..12");

@@ -32,7 +32,9 @@ pub fn generate(args: &GenerateArgs) -> ExitCode {
             return fail(format!("cannot create {}: {e}", dir.display()));
         }
     }
-    for s in seed..seed + count {
+    // The seeds after the top one wrap around to 0: `seed..seed + count`
+    // would overflow there (and was empty in a release build).
+    for s in (0..count).map(|i| seed.wrapping_add(i)) {
         let mut file = generator.generate(s);
         if let Some(dir) = &dir {
             if let Err(e) = rebase_map_file(&mut file, dir) {

@@ -300,8 +300,9 @@ pub struct SolveArgs {
     /// Limit on expanded search nodes.
     #[arg(long, allow_negative_numbers = true, value_parser = at_least_one::<u64>)]
     node_limit: Option<u64>,
-    /// Seconds per time step of the baselines (cfla, cfla2, ccf).
-    #[arg(long, allow_negative_numbers = true, default_value = "1", value_parser = common::positive_seconds)]
+    /// Seconds per time step of the baselines (cfla, cfla2, ccf), 0.001
+    /// to 1e9.
+    #[arg(long, allow_negative_numbers = true, default_value = "1", value_parser = common::step)]
     step: f64,
     /// Limit on memory, e.g. 4GiB or 500MB: on what the search holds, and
     /// on the whole process's resident memory [default: 2GiB].
@@ -336,7 +337,8 @@ pub struct GenerateArgs {
     /// How many problems.
     #[arg(long, allow_negative_numbers = true, default_value_t = 1, value_parser = at_least_one::<u64>)]
     count: u64,
-    /// Seed of the first problem; the others take the next seeds.
+    /// Seed of the first problem; the others take the next seeds (after
+    /// 18446744073709551615 comes 0).
     #[arg(long, allow_negative_numbers = true, default_value_t = 0)]
     seed: u64,
     /// Robots per problem, `N` or `LO..HI` (default 6..12; mrta 3).

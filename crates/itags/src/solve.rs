@@ -295,7 +295,8 @@ pub struct Choices {
     pub evaluate: Option<Evaluate>,
     /// Seconds to keep improving the first solution.
     pub improve: Option<f64>,
-    /// Seconds per time step of the baselines (default 1).
+    /// Seconds per time step of the baselines (default 1), within
+    /// [`crate::problem::ranges::STEP`].
     pub step: Option<f64>,
     /// Seed of every random choice.
     pub seed: Option<u64>,
@@ -337,8 +338,10 @@ impl Choices {
         options.planner = self.planner.unwrap_or(options.planner);
         options.time_limit = seconds("time_limit", self.time_limit)?.or(options.time_limit);
         options.improve = seconds("improve", self.improve)?.or(options.improve);
-        if let Some(step) = seconds("step", self.step)? {
-            options.baseline_step = step.as_secs_f64();
+        if let Some(step) = self.step {
+            let step = crate::problem::ranges::step(step).map_err(|e| bad("step", e))?;
+            // Held to the nanosecond, as every solver time (and as before).
+            options.baseline_step = Duration::from_secs_f64(step).as_secs_f64();
         }
         options.node_limit = self.node_limit.or(options.node_limit);
         let memory = self.memory_limit.unwrap_or(DEFAULT_MEMORY_LIMIT);

@@ -18,10 +18,30 @@ pub const TRAIT: f64 = 1e12;
 /// Solver times (`time_limit`, `improve`), seconds: about 31 years.
 pub const SECONDS: f64 = 1e9;
 
+/// Seconds per time step of the baselines (`--step`): at least a
+/// millisecond, so that no step rounds to zero (a solver time is held to
+/// the nanosecond) and a step added to a clock of 1e11 s (a makespan over
+/// thousands of the longest tasks) still moves it.
+pub const STEP: (f64, f64) = (1e-3, SECONDS);
+
 pub use crate::geometry::num;
 
-/// `v` seconds as a solver time (a time limit, an improvement budget, a
-/// baseline step): above 0 and at most [`SECONDS`].
+/// `v` seconds as a baseline step: within [`STEP`].
+pub fn step(v: f64) -> Result<f64, String> {
+    if v.is_finite() && (STEP.0..=STEP.1).contains(&v) {
+        Ok(v)
+    } else {
+        Err(format!(
+            "{} is not a step between {} and {} seconds (a smaller step would round to zero)",
+            num(v),
+            num(STEP.0),
+            num(STEP.1)
+        ))
+    }
+}
+
+/// `v` seconds as a solver time (a time limit, an improvement budget):
+/// above 0 and at most [`SECONDS`].
 pub fn positive_seconds(v: f64) -> Result<std::time::Duration, String> {
     if v.is_finite() && v > 0.0 && v <= SECONDS {
         Ok(std::time::Duration::from_secs_f64(v))
