@@ -164,11 +164,9 @@ pub fn experiment(
         say!("interrupted: {done} of {total} runs saved in {name}; the same command resumes");
         std::process::exit(130);
     });
+    let jobs = capped_jobs(jobs, total);
     let clock = std::time::Instant::now();
-    let pool = match rayon::ThreadPoolBuilder::new()
-        .num_threads(jobs.max(1))
-        .build()
-    {
+    let pool = match rayon::ThreadPoolBuilder::new().num_threads(jobs).build() {
         Ok(p) => p,
         Err(e) => return fail(format!("cannot start {jobs} jobs: {e}")),
     };
@@ -215,6 +213,25 @@ pub fn experiment(
         Some(e) => fail(e),
         None => ExitCode::from(EXIT_OK),
     }
+}
+
+/// `--jobs` held to the runs to do and to the threads the machine runs at
+/// once ([`std::thread::available_parallelism`]), saying so when it is cut:
+/// a thread more has nothing to do, or steals wall time from the runs'
+/// time limits (and ten thousand threads, each scheduling in parallel in
+/// the same pool, never got through four runs).
+fn capped_jobs(jobs: usize, runs: usize) -> usize {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let capped = jobs.min(runs).min(cores).max(1);
+    if capped < jobs {
+        let why = if capped == runs.max(1) && runs <= cores {
+            format!("the {runs} runs to do")
+        } else {
+            format!("the {cores} threads this machine runs at once")
+        };
+        say!("--jobs {jobs}: running {capped} at a time ({why})");
+    }
+    capped
 }
 
 /// Where and how `--slurm` writes its job array.

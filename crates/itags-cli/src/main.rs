@@ -164,7 +164,8 @@ enum Command {
         /// Memory limit of each run (what its search holds), e.g. 2GiB.
         #[arg(long, allow_negative_numbers = true, default_value = "2GiB", value_parser = itags::solve::parse_bytes)]
         memory_limit: u64,
-        /// Runs at a time (each run also schedules in parallel).
+        /// Runs at a time (each run also schedules in parallel); at most
+        /// the runs to do and the machine's cores.
         #[arg(long, allow_negative_numbers = true, default_value_t = 1, value_parser = at_least_one::<usize>)]
         jobs: usize,
         /// Seed of every run.

@@ -81,3 +81,47 @@ fn a_step_that_rounds_to_zero_is_a_usage_error() {
     let file: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(file["stats"]["step"], 0.001);
 }
+
+/// `--jobs 10000` started ten thousand threads for four one-millisecond
+/// runs and saved none in 30 s: the jobs are held to the runs to do.
+#[test]
+fn experiment_jobs_are_capped_at_the_runs_to_do() {
+    let dir = std::env::temp_dir().join(format!("itags-cli-jobs-{}", std::process::id()));
+    std::fs::remove_dir_all(&dir).ok();
+    let problems = dir.join("problems");
+    succeed(
+        itags()
+            .args([
+                "generate",
+                "mrta",
+                "--seed",
+                "100",
+                "--count",
+                "4",
+                "--out-dir",
+            ])
+            .arg(&problems),
+    );
+    let results = dir.join("r.jsonl");
+    let start = std::time::Instant::now();
+    let out = succeed(
+        itags()
+            .args([
+                "experiment",
+                "custom",
+                "--config",
+                "cfla",
+                "--time-limit",
+                "1",
+            ])
+            .args(["--jobs", "10000", "--problems"])
+            .arg(&problems)
+            .arg("-o")
+            .arg(&results),
+    );
+    assert!(start.elapsed().as_secs() < 20, "{:?}", start.elapsed());
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("--jobs 10000: running "), "{stderr}");
+    assert_eq!(common::read_records(&results).len(), 4);
+    std::fs::remove_dir_all(&dir).ok();
+}
