@@ -344,7 +344,7 @@ pub fn merge(files: &[PathBuf], output: &std::path::Path) -> ExitCode {
 fn read_all(files: &[PathBuf]) -> Result<itags::experiment::Results, String> {
     let mut texts = Vec::new();
     for path in files {
-        match std::fs::read_to_string(path) {
+        match itags::files::read_text(path) {
             Ok(t) => texts.push((path.display().to_string(), t)),
             Err(e) => return Err(format!("cannot read {}: {e}", path.display())),
         }
@@ -442,7 +442,7 @@ pub fn report(
 /// `out.damaged`, with a warning, so that its run is done again; other
 /// damaged lines are reported and skipped.
 fn resume(out: &std::path::Path) -> Result<Vec<itags::experiment::Record>, String> {
-    let text = match std::fs::read_to_string(out) {
+    let text = match itags::files::read_text(out) {
         Ok(t) => t,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Vec::new()),
         Err(e) => return Err(format!("cannot read {}: {e}", out.display())),

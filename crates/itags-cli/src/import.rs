@@ -36,7 +36,7 @@ pub fn import(
     if matches!(format, ImportFormat::Mrta) && (args.traits.is_some() || args.root.is_some()) {
         return usage("--traits and --root are read only by `itags import grstapse`");
     }
-    let text = match std::fs::read_to_string(file) {
+    let text = match itags::files::read_text(file) {
         Ok(t) => t,
         Err(e) => return fail(format!("cannot read {}: {e}", file.display())),
     };

@@ -64,6 +64,11 @@ use itags::solve::{Algorithm, PlannerKind};
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// The largest file read (a problem, solution, allocation, map or
+    /// results file), e.g. 4GiB: a larger one, or a device or pipe that
+    /// gives more, is refused before it fills the memory.
+    #[arg(long, global = true, default_value = "1GiB", value_parser = itags::solve::parse_bytes)]
+    max_file_size: u64,
 }
 
 #[derive(Subcommand)]
@@ -402,6 +407,8 @@ fn share(text: &str) -> Result<f64, String> {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    let max_file_size = cli.max_file_size;
+    itags::files::set_max_file_size(max_file_size);
     match cli.command {
         Command::Validate { files, quiet } => validate::validate(&files, quiet),
         Command::Path {
@@ -479,6 +486,9 @@ fn main() -> ExitCode {
             ]);
             if let Some(i) = improve {
                 arguments.extend(["--improve".to_string(), i.to_string()]);
+            }
+            if max_file_size != itags::files::DEFAULT_MAX_FILE_SIZE {
+                arguments.extend(["--max-file-size".to_string(), max_file_size.to_string()]);
             }
             let cluster = slurm.map(|dir| experiment::Cluster {
                 dir,

@@ -23,8 +23,8 @@ pub fn render_picture(
     let solution_path = solution;
     let solution = match solution {
         None => None,
-        Some(path) => match std::fs::read_to_string(path)
-            .map_err(|e| e.to_string())
+        Some(path) => match itags::files::read_text(path)
+            .map_err(|e| format!("cannot read it: {e}"))
             .and_then(|t| {
                 serde_json::from_str::<itags::solution::SolutionFile>(&t).map_err(|e| e.to_string())
             }) {

@@ -21,7 +21,7 @@ pub fn schedule(
     let Some(problem) = load(file) else {
         return ExitCode::from(EXIT_INVALID);
     };
-    let text = match std::fs::read_to_string(allocation) {
+    let text = match itags::files::read_text(allocation) {
         Ok(t) => t,
         Err(e) => return fail(format!("cannot read {}: {e}", allocation.display())),
     };

@@ -9,7 +9,7 @@ pub fn verify(problem: &std::path::Path, solution: &std::path::Path) -> ExitCode
         return ExitCode::from(EXIT_INVALID);
     };
     let name = solution.display().to_string();
-    let text = match std::fs::read_to_string(solution) {
+    let text = match itags::files::read_text(solution) {
         Ok(t) => t,
         Err(e) => {
             say!("error: cannot read {name}: {e}");

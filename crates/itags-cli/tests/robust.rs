@@ -125,3 +125,140 @@ fn experiment_jobs_are_capped_at_the_runs_to_do() {
     assert_eq!(common::read_records(&results).len(), 4);
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// `validate /dev/zero`, `solve /dev/zero` and a ROS map whose image is
+/// /dev/zero read until killed (7-12 GB): every read stops at the cap and
+/// names the file and the flag that raises it.
+#[cfg(unix)]
+#[test]
+fn a_file_without_end_is_refused_at_the_cap() {
+    let dir = std::env::temp_dir().join(format!("itags-cli-dev-zero-{}", std::process::id()));
+    std::fs::remove_dir_all(&dir).ok();
+    std::fs::create_dir_all(&dir).unwrap();
+    // examples/ros-depot.json with its map's image /dev/zero.
+    let depot = std::fs::read_to_string(examples().join("ros-depot.json")).unwrap();
+    let problem = dir.join("problem.json");
+    std::fs::write(
+        &problem,
+        depot.replace("maps/ros-depot/depot.yaml", "m.yaml"),
+    )
+    .unwrap();
+    std::fs::write(
+        dir.join("m.yaml"),
+        "image: /dev/zero\nresolution: 0.05\norigin: [0.0, 0.0, 0.0]\nnegate: 0\n\
+         occupied_thresh: 0.65\nfree_thresh: 0.196\n",
+    )
+    .unwrap();
+    let zero = std::path::Path::new("/dev/zero");
+    for (command, file) in [
+        ("validate", zero),
+        ("solve", zero),
+        ("validate", problem.as_path()),
+        ("solve", problem.as_path()),
+    ] {
+        let start = std::time::Instant::now();
+        let out = itags()
+            .arg(command)
+            .arg(file)
+            .args(["--max-file-size", "4MiB"])
+            .output()
+            .unwrap();
+        assert!(
+            start.elapsed().as_secs() < 20,
+            "{command} {}",
+            file.display()
+        );
+        assert_eq!(out.status.code(), Some(1), "{command} {}", file.display());
+        let said = String::from_utf8_lossy(if command == "validate" {
+            &out.stdout
+        } else {
+            &out.stderr
+        })
+        .to_string();
+        assert!(
+            said.contains("cannot read /dev/zero")
+                && said.contains("more than the 4.0 MiB (4194304 bytes) allowed")
+                && said.contains("--max-file-size"),
+            "{command} {}: {said}",
+            file.display()
+        );
+    }
+    // The default cap, 1 GiB, holds too.
+    let out = itags().args(["validate", "/dev/zero"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stdout)
+        .contains("more than the 1.0 GiB (1073741824 bytes) allowed"));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// Every command that reads a file reads it within the cap: a file larger
+/// than it is refused by its length, naming the file and the flag.
+#[test]
+fn every_file_read_is_held_to_the_cap() {
+    let dir = std::env::temp_dir().join(format!("itags-cli-cap-{}", std::process::id()));
+    std::fs::remove_dir_all(&dir).ok();
+    std::fs::create_dir_all(&dir).unwrap();
+    let small = examples().join("small.json");
+    // 5000 bytes, above the 4 KiB cap (small.json is below it).
+    let big = dir.join("big.json");
+    std::fs::write(&big, format!("{{{}}}", " ".repeat(4998))).unwrap();
+    let results = dir.join("results");
+    std::fs::create_dir_all(&results).unwrap();
+    std::fs::copy(&big, results.join("big.json")).unwrap();
+    let (s, b, out) = (
+        small.to_str().unwrap(),
+        big.to_str().unwrap(),
+        dir.join("out.svg").to_str().unwrap().to_string(),
+    );
+    let problems = results.to_str().unwrap();
+    let runs: Vec<Vec<&str>> = vec![
+        vec!["validate", b],
+        vec!["solve", b],
+        vec!["path", b, "--species", "x", "--from", "0,0", "--to", "1,1"],
+        vec!["schedule", s, "--allocation", b],
+        vec!["verify", s, b],
+        vec!["render", s, b, "-o", &out],
+        vec!["import", "mrta", b],
+        vec!["import", "grstapse", b],
+        vec!["report", b],
+        vec!["experiment", "merge", b, "-o", &out],
+        vec![
+            "experiment",
+            "custom",
+            "--config",
+            "cfla",
+            "--problems",
+            problems,
+            "-o",
+            b,
+        ],
+    ];
+    for args in runs {
+        let run = itags()
+            .args(&args)
+            .args(["--max-file-size", "4KiB"])
+            .output()
+            .unwrap();
+        assert_eq!(run.status.code(), Some(1), "{args:?}");
+        let said = format!(
+            "{}{}",
+            String::from_utf8_lossy(&run.stdout),
+            String::from_utf8_lossy(&run.stderr)
+        );
+        assert!(
+            said.contains(&format!("cannot read {}", big.display()))
+                || said.contains(&format!("{}: cannot read it", big.display()))
+                || said.contains(&format!(
+                    "cannot read {}",
+                    results.join("big.json").display()
+                )),
+            "{args:?}: {said}"
+        );
+        assert!(
+            said.contains("4.9 KiB (5000 bytes), more than the 4.0 KiB (4096 bytes) allowed")
+                && said.contains("--max-file-size"),
+            "{args:?}: {said}"
+        );
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}

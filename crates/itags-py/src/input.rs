@@ -53,7 +53,7 @@ impl Source {
 /// Reads a file; an `OSError` of the right kind (`FileNotFoundError`, ...)
 /// with the CLI's words when it cannot be read.
 pub fn read(path: &Path) -> PyResult<String> {
-    std::fs::read_to_string(path).map_err(|e| {
+    itags::files::read_text(path).map_err(|e| {
         let message = format!("cannot read {}: {e}", path.display());
         match e.raw_os_error() {
             // OSError(errno, text, filename) picks the subclass by errno.

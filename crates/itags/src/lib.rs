@@ -56,6 +56,7 @@ pub(crate) mod bitset;
 mod bytes;
 pub mod domain;
 pub mod experiment;
+pub mod files;
 pub mod geometry;
 pub mod motion;
 mod names;

@@ -10,6 +10,7 @@ use std::path::{Path, PathBuf};
 /// This is the one place the order is written (ARCHITECTURE.md explains it).
 const LAYERS: &[&[&str]] = &[
     &["geometry", "bitset", "bytes", "names", "stats", "stop"],
+    &["files"],
     &["problem"],
     &["solution"],
     &["motion"],
@@ -304,6 +305,34 @@ fn the_reference_reader_sees_groups_and_paths() {
     let code = "use crate::{\n    self as me,\n    geometry::Point,\n};";
     let found: Vec<String> = crate_references(code).into_iter().collect();
     assert_eq!(found, ["geometry"]);
+}
+
+/// Every input file is read by `files::read` within the size cap: no other
+/// library source reads a file whole (bytes.rs reads /proc/self/status).
+#[test]
+fn files_are_read_only_through_the_capped_reader() {
+    let mut files = Vec::new();
+    sources(&src(), &mut files);
+    let mut found = Vec::new();
+    for file in files {
+        let name = file.strip_prefix(src()).unwrap().display().to_string();
+        if name == "files.rs" {
+            continue;
+        }
+        let code = library_code(&std::fs::read_to_string(&file).unwrap());
+        for call in [
+            "fs::read(",
+            "fs::read_to_string(",
+            "File::open(",
+            "read_to_end(",
+        ] {
+            let allowed = name == "bytes.rs" && code.contains("\"/proc/self/status\"");
+            if code.contains(call) && !allowed {
+                found.push(format!("{name}: {call}"));
+            }
+        }
+    }
+    assert!(found.is_empty(), "reads past itags::files: {found:?}");
 }
 
 #[test]

@@ -396,7 +396,7 @@ impl Problem {
 
     /// Reads and validates a problem file.
     pub fn load(path: &Path) -> Result<Validated, Report> {
-        let text = std::fs::read_to_string(path).map_err(|e| Report {
+        let text = crate::files::read_text(path).map_err(|e| Report {
             diagnostics: vec![Diagnostic::error(
                 JsonPath::root(),
                 format!("cannot read {}: {e}", path.display()),

@@ -202,12 +202,12 @@ pub fn parse(gml: &str, scenario: Option<&str>, scale: f64) -> Result<RobocupMap
 ///
 /// See [`parse`]; errors name the files by their paths.
 pub fn load(path: &Path, scale: f64) -> Result<RobocupMap, RobocupError> {
-    let gml = std::fs::read_to_string(path).map_err(|source| RobocupError::Io {
+    let gml = crate::files::read_text(path).map_err(|source| RobocupError::Io {
         path: path.to_path_buf(),
         source,
     })?;
     let scenario_path = path.parent().unwrap_or(Path::new(".")).join("scenario.xml");
-    let scenario = match std::fs::read_to_string(&scenario_path) {
+    let scenario = match crate::files::read_text(&scenario_path) {
         Ok(text) => Some(text),
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => None,
         Err(source) => {

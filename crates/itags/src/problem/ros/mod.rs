@@ -523,7 +523,7 @@ pub fn load(path: &Path) -> Result<OccupancyGrid, RosMapError> {
 /// Reads a map as [`load`] does, under `convention`.
 pub fn load_as(path: &Path, convention: MapConvention) -> Result<OccupancyGrid, RosMapError> {
     let read = |p: &Path| {
-        std::fs::read(p).map_err(|source| RosMapError::Io {
+        crate::files::read(p).map_err(|source| RosMapError::Io {
             path: p.to_path_buf(),
             source,
         })
