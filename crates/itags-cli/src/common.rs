@@ -21,6 +21,83 @@ pub const EXIT_LIMIT: u8 = 3;
 /// Exit status when a baseline ended with tasks it could not complete.
 pub const EXIT_INCOMPLETE: u8 = 4;
 
+/// Exit status when standard output was closed before all was written
+/// (`itags ... | head`): what a shell reports for a program that SIGPIPE
+/// ended, without a message, as `cat` and `grep` do.
+pub const EXIT_PIPE: u8 = 141;
+
+/// Exit status when SIGINT or SIGTERM stopped the command (128 + SIGINT).
+pub const EXIT_INTERRUPTED: u8 = 130;
+
+/// Why output could not be written.
+#[derive(Debug)]
+pub enum WriteError {
+    /// Standard output was closed (a broken pipe): the reader's choice.
+    Closed,
+    /// Any other failure, in words (`cannot write to standard output: No
+    /// space left on device (os error 28)`).
+    Failed(String),
+}
+
+impl WriteError {
+    /// Says what failed (nothing for a closed pipe) and gives the exit
+    /// status: [`EXIT_PIPE`] or [`EXIT_INVALID`].
+    pub fn exit(self) -> ExitCode {
+        match self {
+            WriteError::Closed => ExitCode::from(EXIT_PIPE),
+            WriteError::Failed(msg) => fail(msg),
+        }
+    }
+}
+
+/// Writes `text` to standard output and flushes it, every error checked
+/// (`println!` would panic on a closed pipe, and a full disk, `> /dev/full`,
+/// only shows at the flush).
+pub fn print(text: &str) -> Result<(), WriteError> {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    out.write_all(text.as_bytes())
+        .and_then(|()| out.flush())
+        .map_err(|e| match e.kind() {
+            std::io::ErrorKind::BrokenPipe => WriteError::Closed,
+            _ => WriteError::Failed(format!("cannot write to standard output: {e}")),
+        })
+}
+
+/// Held while an output file is written and renamed into place, so that an
+/// interrupt ends the process only between files (see `signal`).
+pub static WRITING: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+/// Writes `bytes` to the file `path` whole or not at all: to a temporary
+/// file beside it, then renamed over it, so that a reader, a full disk or
+/// an interrupt never sees half a file. A path that is not a regular file
+/// (`/dev/null`, a FIFO) is written to directly; a symbolic link is
+/// followed.
+pub fn write_file(path: &std::path::Path, bytes: &[u8]) -> Result<(), String> {
+    use std::io::Write;
+    let failed = |e: std::io::Error| format!("cannot write {}: {e}", path.display());
+    let _writing = WRITING.lock().unwrap_or_else(|e| e.into_inner());
+    let target = match std::fs::metadata(path) {
+        Ok(m) if !m.is_file() => return std::fs::write(path, bytes).map_err(failed),
+        Ok(_) => std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf()),
+        Err(_) => path.to_path_buf(),
+    };
+    let name = target.file_name().unwrap_or_default().to_string_lossy();
+    let temporary = target.with_file_name(format!(".{name}.itags-{}.tmp", std::process::id()));
+    let written = std::fs::File::create(&temporary).and_then(|mut f| {
+        f.write_all(bytes)?;
+        f.sync_all()?;
+        if let Ok(old) = std::fs::metadata(&target) {
+            f.set_permissions(old.permissions())?;
+        }
+        std::fs::rename(&temporary, &target)
+    });
+    if written.is_err() {
+        let _ = std::fs::remove_file(&temporary);
+    }
+    written.map_err(failed)
+}
+
 /// Prints an error about the command's input and gives the exit status.
 pub fn fail(msg: String) -> ExitCode {
     say!("error: {msg}");
@@ -69,16 +146,12 @@ pub fn is_stdout(path: &std::path::Path) -> bool {
     path == std::path::Path::new("-")
 }
 
-/// Writes `text` to `output`, or to standard output when it is None or `-`.
-pub fn write_output(text: &str, output: Option<&std::path::Path>) -> Result<(), String> {
+/// Writes `text` to `output` ([`write_file`]: whole or not at all), or to
+/// standard output ([`print`]) when it is None or `-`.
+pub fn write_output(text: &str, output: Option<&std::path::Path>) -> Result<(), WriteError> {
     match output.filter(|p| !is_stdout(p)) {
-        Some(path) => {
-            std::fs::write(path, text).map_err(|e| format!("cannot write {}: {e}", path.display()))
-        }
-        None => {
-            out_raw!("{text}");
-            Ok(())
-        }
+        Some(path) => write_file(path, text.as_bytes()).map_err(WriteError::Failed),
+        None => print(text),
     }
 }
 
@@ -142,9 +215,8 @@ pub fn write_picture(
                 r
             });
             let png = rasteriser.png(svg, scale).map_err(|e| e.to_string())?;
-            std::fs::write(path, &png.bytes)
-                .map_err(|e| format!("cannot write {}: {e}", path.display()))
+            write_file(path, &png.bytes)
         }
-        _ => write_output(svg, Some(path)),
+        _ => write_file(path, svg.as_bytes()),
     }
 }

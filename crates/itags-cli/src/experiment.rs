@@ -287,7 +287,7 @@ fn write_slurm(
     }
     for (name, text) in plan.scripts() {
         let path = cluster.dir.join(name);
-        if let Err(e) = write_output(&text, Some(&path)) {
+        if let Err(e) = write_file(&path, text.as_bytes()) {
             return fail(e);
         }
         #[cfg(unix)]
@@ -327,8 +327,8 @@ pub fn merge(files: &[PathBuf], output: &std::path::Path) -> ExitCode {
             return fail(e.to_string());
         }
     }
-    if let Err(e) = std::fs::write(output, &text) {
-        return fail(format!("cannot write {}: {e}", output.display()));
+    if let Err(e) = write_file(output, &text) {
+        return fail(e);
     }
     say!(
         "wrote {} records from {} files to {}",
@@ -413,13 +413,15 @@ pub fn report(
     };
     let baseline = baseline.as_str();
     let text = itags::experiment::report(&records, baseline);
-    out_raw!("{text}");
+    if let Err(e) = print(&text) {
+        return e.exit();
+    }
     if let Some(dir) = out {
         if let Err(e) = std::fs::create_dir_all(dir) {
             return fail(format!("cannot create {}: {e}", dir.display()));
         }
         let mut written = vec![dir.join("report.md")];
-        if let Err(e) = write_output(&text, Some(&written[0])) {
+        if let Err(e) = write_file(&written[0], text.as_bytes()) {
             return fail(e);
         }
         let mut rasteriser = None;
@@ -469,7 +471,7 @@ fn resume(out: &std::path::Path) -> Result<Vec<itags::experiment::Record>, Strin
         keep.push('\n');
     }
     if keep != text {
-        std::fs::write(out, &keep).map_err(|e| format!("cannot write {}: {e}", out.display()))?;
+        write_file(out, keep.as_bytes())?;
     }
     Ok(results.records)
 }

@@ -56,7 +56,7 @@ pub fn generate(args: &GenerateArgs) -> ExitCode {
             (None, f) => f.clone(),
         };
         if let Err(e) = write_output(&text, target.as_deref()) {
-            return fail(e);
+            return e.exit();
         }
         if let Some(t) = target.filter(|t| !is_stdout(t)) {
             say!("wrote {}", t.display());

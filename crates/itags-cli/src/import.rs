@@ -71,7 +71,7 @@ pub fn import(
         return ExitCode::from(EXIT_INVALID);
     }
     if let Err(e) = write_output(&to_pretty_json(&imported.file), output) {
-        return fail(e);
+        return e.exit();
     }
     if let Some(out) = output.filter(|o| !is_stdout(o)) {
         say!("wrote {}", out.display());

@@ -18,23 +18,6 @@ macro_rules! say_raw {
     }};
 }
 
-/// `println!` that cannot panic: output cut short by a closed pipe
-/// (`itags solve ... | head`) is the reader's choice, not a crash.
-macro_rules! out {
-    ($($arg:tt)*) => {{
-        use std::io::Write as _;
-        let _ = writeln!(std::io::stdout(), $($arg)*);
-    }};
-}
-
-/// `print!` that cannot panic (see [`out!`]).
-macro_rules! out_raw {
-    ($($arg:tt)*) => {{
-        use std::io::Write as _;
-        let _ = write!(std::io::stdout(), $($arg)*);
-    }};
-}
-
 mod common;
 mod experiment;
 mod generate;
@@ -42,6 +25,7 @@ mod import;
 mod path;
 mod render;
 mod schedule;
+mod signal;
 mod solve;
 mod validate;
 mod verify;
@@ -409,6 +393,13 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let max_file_size = cli.max_file_size;
     itags::files::set_max_file_size(max_file_size);
+    // `solve` and `experiment` answer signals their own way.
+    if !matches!(
+        cli.command,
+        Command::Solve(_) | Command::Experiment { action: None, .. }
+    ) {
+        signal::exit_on_interrupt();
+    }
     match cli.command {
         Command::Validate { files, quiet } => validate::validate(&files, quiet),
         Command::Path {

@@ -43,6 +43,8 @@ pub fn path(
     let choice = problem.solver_options().motion(planner, seed);
     let (found, out) = path_document(&problem, sid, (a, b), choice);
     let code = if found { EXIT_OK } else { EXIT_INVALID };
-    out_raw!("{}", to_pretty_json(&out));
-    ExitCode::from(code)
+    match print(&to_pretty_json(&out)) {
+        Ok(()) => ExitCode::from(code),
+        Err(e) => e.exit(),
+    }
 }

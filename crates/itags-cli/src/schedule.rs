@@ -39,7 +39,7 @@ pub fn schedule(
         None => say!("solved: makespan {:.3} s", solution.makespan.unwrap_or(0.0)),
     }
     if let Err(e) = write_output(&to_pretty_json(&solution), output) {
-        return fail(e);
+        return e.exit();
     }
     ExitCode::from(if solved { EXIT_OK } else { EXIT_INVALID })
 }

@@ -26,10 +26,14 @@ pub fn solve(args: &SolveArgs) -> ExitCode {
         seed: args.seed,
         dive: args.no_dive.then_some(false),
     };
-    let options = match choices.options(&problem, flag) {
+    let mut options = match choices.options(&problem, flag) {
         Ok(o) => o,
         Err(e) => return usage(&e),
     };
+    // SIGINT or SIGTERM stops the run, which then writes what it has.
+    let cancel = itags::Cancel::new();
+    crate::signal::cancel_on_interrupt(cancel.clone());
+    options.cancel = Some(cancel.clone());
     let algorithm = options.algorithm;
     // Drawn only when stderr is a terminal.
     let spinner = indicatif::ProgressBar::new_spinner();
@@ -115,8 +119,11 @@ pub fn solve(args: &SolveArgs) -> ExitCode {
             s.seconds, s.scheduling_seconds, s.motion_seconds, s.expanded, s.generated, s.pruned_motion
         );
     }
+    if cancel.is_cancelled() {
+        return interrupted(&outcome, args.output.as_deref());
+    }
     if let Err(e) = write_output(&to_pretty_json(&outcome.solution), args.output.as_deref()) {
-        return fail(e);
+        return e.exit();
     }
     ExitCode::from(match outcome.status {
         Status::Solved => EXIT_OK,
@@ -124,4 +131,26 @@ pub fn solve(args: &SolveArgs) -> ExitCode {
         Status::Limit => EXIT_LIMIT,
         Status::Incomplete => EXIT_INCOMPLETE,
     })
+}
+
+/// A run a signal stopped: its best solution written (status `solved`,
+/// `stats.stopped_by` "cancelled by the caller") or, without one, nothing;
+/// said on stderr; exit status 130.
+fn interrupted(outcome: &itags::Outcome, output: Option<&std::path::Path>) -> ExitCode {
+    let to = match output.filter(|p| !is_stdout(p)) {
+        Some(p) => p.display().to_string(),
+        None => "standard output".to_string(),
+    };
+    if outcome.status != itags::Status::Solved {
+        say!("interrupted before a solution was found: nothing written to {to}");
+        return ExitCode::from(EXIT_INTERRUPTED);
+    }
+    if let Err(e) = write_output(&to_pretty_json(&outcome.solution), output) {
+        return e.exit();
+    }
+    say!(
+        "interrupted: wrote the best solution found (makespan {:.3} s) to {to}",
+        outcome.solution.makespan.unwrap_or(0.0)
+    );
+    ExitCode::from(EXIT_INTERRUPTED)
 }

@@ -24,18 +24,26 @@ pub fn verify(problem: &std::path::Path, solution: &std::path::Path) -> ExitCode
         }
     };
     let violations = itags::solution::verify(&p, &file);
+    let mut text = String::new();
     for v in &violations {
-        out!("{name}: {v}");
+        text.push_str(&format!("{name}: {v}\n"));
     }
-    if violations.is_empty() {
-        out!("{name}: valid: makespan {}", file.makespan.unwrap_or(0.0));
-        ExitCode::from(EXIT_OK)
+    let code = if violations.is_empty() {
+        text.push_str(&format!(
+            "{name}: valid: makespan {}\n",
+            file.makespan.unwrap_or(0.0)
+        ));
+        EXIT_OK
     } else {
-        out!(
-            "{name}: invalid: {} violation{}",
+        text.push_str(&format!(
+            "{name}: invalid: {} violation{}\n",
             violations.len(),
             if violations.len() == 1 { "" } else { "s" }
-        );
-        ExitCode::from(EXIT_INVALID)
+        ));
+        EXIT_INVALID
+    };
+    match print(&text) {
+        Ok(()) => ExitCode::from(code),
+        Err(e) => e.exit(),
     }
 }

@@ -262,3 +262,242 @@ fn every_file_read_is_held_to_the_cap() {
     }
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// `> /dev/full` exited 0 with the output lost: every command that prints
+/// (or writes a file named /dev/full) exits 1 and says why.
+#[cfg(target_os = "linux")]
+#[test]
+fn a_full_standard_output_is_an_error_for_every_command() {
+    let dir = std::env::temp_dir().join(format!("itags-cli-full-{}", std::process::id()));
+    std::fs::remove_dir_all(&dir).ok();
+    let problems = dir.join("problems");
+    succeed(
+        itags()
+            .args(["generate", "mrta", "--count", "2", "--out-dir"])
+            .arg(&problems),
+    );
+    let results = dir.join("r.jsonl");
+    succeed(
+        itags()
+            .args([
+                "experiment",
+                "custom",
+                "--config",
+                "cfla",
+                "--time-limit",
+                "5",
+            ])
+            .arg("--problems")
+            .arg(&problems)
+            .arg("-o")
+            .arg(&results),
+    );
+    let tiny = examples().join("tiny.json");
+    let solution = dir.join("tiny-solution.json");
+    succeed(itags().arg("solve").arg(&tiny).arg("-o").arg(&solution));
+    let mrta = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../itags/tests/data/mrta-benchmark/problem_instance_1p_000001.json");
+    let allocation = examples().join("allocations/tiny.json");
+    let (t, s, r, a, m) = (
+        tiny.to_str().unwrap(),
+        solution.to_str().unwrap(),
+        results.to_str().unwrap(),
+        allocation.to_str().unwrap(),
+        mrta.to_str().unwrap(),
+    );
+    let runs: Vec<Vec<&str>> = vec![
+        vec!["solve", t],
+        vec!["solve", t, "-o", "/dev/full"],
+        vec!["schedule", t, "--allocation", a],
+        vec!["generate", "mrta"],
+        vec!["generate", "icra2021", "-o", "/dev/full"],
+        vec![
+            "path",
+            t,
+            "--species",
+            "carrier",
+            "--from",
+            "0,0",
+            "--to",
+            "1,1",
+        ],
+        vec!["validate", t],
+        vec!["verify", t, s],
+        vec!["import", "mrta", m],
+        vec!["report", r],
+        vec!["experiment", "merge", r, "-o", "/dev/full"],
+    ];
+    for args in runs {
+        let full = std::fs::OpenOptions::new()
+            .write(true)
+            .open("/dev/full")
+            .unwrap();
+        let out = itags().args(&args).stdout(full).output().unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{args:?}: {stderr}");
+        assert!(
+            stderr.contains("cannot write to standard output: No space left on device")
+                || stderr.contains("cannot write /dev/full: No space left on device"),
+            "{args:?}: {stderr}"
+        );
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// A reader that closes the pipe early (`itags ... | head`) ends the
+/// command quietly with status 141, as SIGPIPE would, never a panic.
+#[test]
+fn a_closed_pipe_ends_the_command_quietly() {
+    let mut child = itags()
+        .args(["generate", "icra2021", "--robots", "60", "--tasks", "300"])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Closed at once; the problem (72 KB) is more than a pipe holds, so a
+    // write begun before the close still fails.
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(141));
+    assert!(
+        out.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+/// Sends `signal` (`-TERM`, `-INT`) to `child` after `after`, and gives its
+/// output and the seconds it took to stop.
+#[cfg(unix)]
+fn signalled(
+    child: std::process::Child,
+    signal: &str,
+    after: std::time::Duration,
+) -> (std::process::Output, f64) {
+    std::thread::sleep(after);
+    let sent = std::time::Instant::now();
+    let kill = std::process::Command::new("kill")
+        .args([signal, &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(kill.success());
+    let out = child.wait_with_output().unwrap();
+    (out, sent.elapsed().as_secs_f64())
+}
+
+/// SIGTERM during `solve --improve` killed it (status 143) and lost the
+/// best answer: the run stops, writes it whole (status solved, stopped by
+/// the cancel), says so and exits 130.
+#[cfg(unix)]
+#[test]
+fn sigterm_during_solve_writes_the_best_solution_and_exits_130() {
+    let dir = std::env::temp_dir().join(format!("itags-cli-sigterm-{}", std::process::id()));
+    std::fs::remove_dir_all(&dir).ok();
+    std::fs::create_dir_all(&dir).unwrap();
+    let medium = examples().join("medium.json");
+    let solution = dir.join("s.json");
+    // Improves for 10 minutes unless stopped; its first answer comes within
+    // a second.
+    let child = itags()
+        .arg("solve")
+        .arg(&medium)
+        .args(["--time-limit", "600", "--improve", "600", "-o"])
+        .arg(&solution)
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let (out, stopping) = signalled(child, "-TERM", std::time::Duration::from_secs(3));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(130), "{stderr}");
+    assert!(stopping < 2.0, "took {stopping} s to stop");
+    assert!(
+        stderr.contains("interrupted: wrote the best solution found (makespan ")
+            && stderr.contains(&format!(") to {}", solution.display())),
+        "{stderr}"
+    );
+    let file: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&solution).unwrap()).unwrap();
+    assert_eq!(file["status"], "solved");
+    assert_eq!(file["stats"]["stopped_by"], "cancelled by the caller");
+    common::assert_verified(&medium, &solution);
+    // Nothing else is left in the folder (no temporary file).
+    assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 1);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// SIGINT before a first answer: no file at all (not an empty or half
+/// one), a message, status 130.
+#[cfg(unix)]
+#[test]
+fn sigint_before_a_solution_writes_no_file() {
+    let dir = std::env::temp_dir().join(format!("itags-cli-sigint-{}", std::process::id()));
+    std::fs::remove_dir_all(&dir).ok();
+    std::fs::create_dir_all(&dir).unwrap();
+    let problem = dir.join("big.json");
+    // Without the dive, ITAGS expands the root of 60 x 300 for many
+    // seconds before any answer.
+    succeed(
+        itags()
+            .args(["generate", "icra2021", "--robots", "60", "--tasks", "300"])
+            .arg("-o")
+            .arg(&problem),
+    );
+    let solution = dir.join("s.json");
+    let child = itags()
+        .arg("solve")
+        .arg(&problem)
+        .args(["--no-dive", "--time-limit", "600", "-o"])
+        .arg(&solution)
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let (out, stopping) = signalled(child, "-INT", std::time::Duration::from_secs(1));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(130), "{stderr}");
+    assert!(stopping < 2.0, "took {stopping} s to stop");
+    assert!(
+        stderr.contains(&format!(
+            "interrupted before a solution was found: nothing written to {}",
+            solution.display()
+        )),
+        "{stderr}"
+    );
+    assert!(!solution.exists());
+    assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 1);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// SIGTERM during another command (here `schedule` of a problem whose
+/// reading is slow: a FIFO nobody writes to) exits 130 with a message and
+/// writes nothing.
+#[cfg(unix)]
+#[test]
+fn sigterm_during_another_command_exits_130() {
+    let dir = std::env::temp_dir().join(format!("itags-cli-sigterm-fifo-{}", std::process::id()));
+    std::fs::remove_dir_all(&dir).ok();
+    std::fs::create_dir_all(&dir).unwrap();
+    let fifo = dir.join("allocation.json");
+    assert!(std::process::Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .unwrap()
+        .success());
+    let solution = dir.join("s.json");
+    let child = itags()
+        .arg("schedule")
+        .arg(examples().join("tiny.json"))
+        .arg("--allocation")
+        .arg(&fifo)
+        .arg("-o")
+        .arg(&solution)
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let (out, stopping) = signalled(child, "-TERM", std::time::Duration::from_secs(1));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(130), "{stderr}");
+    assert!(stopping < 2.0, "took {stopping} s to stop");
+    assert!(stderr.trim_end().ends_with("interrupted"), "{stderr}");
+    assert!(!solution.exists());
+    std::fs::remove_dir_all(&dir).ok();
+}
