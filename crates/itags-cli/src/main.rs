@@ -390,7 +390,18 @@ fn share(text: &str) -> Result<f64, String> {
 }
 
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        // --help and --version into a file or pipe: written as every other
+        // output, each error checked (clap's own printing ignores them).
+        Err(e) if !e.use_stderr() && !std::io::IsTerminal::is_terminal(&std::io::stdout()) => {
+            return match common::print(&e.render().to_string()) {
+                Ok(()) => ExitCode::from(common::EXIT_OK),
+                Err(w) => w.exit(),
+            };
+        }
+        Err(e) => e.exit(),
+    };
     let max_file_size = cli.max_file_size;
     itags::files::set_max_file_size(max_file_size);
     // `solve` and `experiment` answer signals their own way.

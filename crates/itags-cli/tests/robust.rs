@@ -326,6 +326,9 @@ fn a_full_standard_output_is_an_error_for_every_command() {
         vec!["import", "mrta", m],
         vec!["report", r],
         vec!["experiment", "merge", r, "-o", "/dev/full"],
+        vec!["--help"],
+        vec!["solve", "--help"],
+        vec!["--version"],
     ];
     for args in runs {
         let full = std::fs::OpenOptions::new()
