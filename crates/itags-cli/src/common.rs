@@ -86,7 +86,6 @@ pub fn write_file(path: &std::path::Path, bytes: &[u8]) -> Result<(), String> {
     let temporary = target.with_file_name(format!(".{name}.itags-{}.tmp", std::process::id()));
     let written = std::fs::File::create(&temporary).and_then(|mut f| {
         f.write_all(bytes)?;
-        f.sync_all()?;
         if let Ok(old) = std::fs::metadata(&target) {
             f.set_permissions(old.permissions())?;
         }
