@@ -164,11 +164,9 @@ pub fn experiment(
         say!("interrupted: {done} of {total} runs saved in {name}; the same command resumes");
         std::process::exit(130);
     });
+    let jobs = capped_jobs(jobs, total);
     let clock = std::time::Instant::now();
-    let pool = match rayon::ThreadPoolBuilder::new()
-        .num_threads(jobs.max(1))
-        .build()
-    {
+    let pool = match rayon::ThreadPoolBuilder::new().num_threads(jobs).build() {
         Ok(p) => p,
         Err(e) => return fail(format!("cannot start {jobs} jobs: {e}")),
     };
@@ -215,6 +213,25 @@ pub fn experiment(
         Some(e) => fail(e),
         None => ExitCode::from(EXIT_OK),
     }
+}
+
+/// `--jobs` held to the runs to do and to the threads the machine runs at
+/// once ([`std::thread::available_parallelism`]), saying so when it is cut:
+/// a thread more has nothing to do, or steals wall time from the runs'
+/// time limits (and ten thousand threads, each scheduling in parallel in
+/// the same pool, never got through four runs).
+fn capped_jobs(jobs: usize, runs: usize) -> usize {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let capped = jobs.min(runs).min(cores).max(1);
+    if capped < jobs {
+        let why = if capped == runs.max(1) && runs <= cores {
+            format!("the {runs} runs to do")
+        } else {
+            format!("the {cores} threads this machine runs at once")
+        };
+        say!("--jobs {jobs}: running {capped} at a time ({why})");
+    }
+    capped
 }
 
 /// Where and how `--slurm` writes its job array.
@@ -270,7 +287,7 @@ fn write_slurm(
     }
     for (name, text) in plan.scripts() {
         let path = cluster.dir.join(name);
-        if let Err(e) = write_output(&text, Some(&path)) {
+        if let Err(e) = write_file(&path, text.as_bytes()) {
             return fail(e);
         }
         #[cfg(unix)]
@@ -310,8 +327,8 @@ pub fn merge(files: &[PathBuf], output: &std::path::Path) -> ExitCode {
             return fail(e.to_string());
         }
     }
-    if let Err(e) = std::fs::write(output, &text) {
-        return fail(format!("cannot write {}: {e}", output.display()));
+    if let Err(e) = write_file(output, &text) {
+        return fail(e);
     }
     say!(
         "wrote {} records from {} files to {}",
@@ -327,7 +344,7 @@ pub fn merge(files: &[PathBuf], output: &std::path::Path) -> ExitCode {
 fn read_all(files: &[PathBuf]) -> Result<itags::experiment::Results, String> {
     let mut texts = Vec::new();
     for path in files {
-        match std::fs::read_to_string(path) {
+        match itags::files::read_text(path) {
             Ok(t) => texts.push((path.display().to_string(), t)),
             Err(e) => return Err(format!("cannot read {}: {e}", path.display())),
         }
@@ -396,13 +413,15 @@ pub fn report(
     };
     let baseline = baseline.as_str();
     let text = itags::experiment::report(&records, baseline);
-    out_raw!("{text}");
+    if let Err(e) = print(&text) {
+        return e.exit();
+    }
     if let Some(dir) = out {
         if let Err(e) = std::fs::create_dir_all(dir) {
             return fail(format!("cannot create {}: {e}", dir.display()));
         }
         let mut written = vec![dir.join("report.md")];
-        if let Err(e) = write_output(&text, Some(&written[0])) {
+        if let Err(e) = write_file(&written[0], text.as_bytes()) {
             return fail(e);
         }
         let mut rasteriser = None;
@@ -425,7 +444,7 @@ pub fn report(
 /// `out.damaged`, with a warning, so that its run is done again; other
 /// damaged lines are reported and skipped.
 fn resume(out: &std::path::Path) -> Result<Vec<itags::experiment::Record>, String> {
-    let text = match std::fs::read_to_string(out) {
+    let text = match itags::files::read_text(out) {
         Ok(t) => t,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Vec::new()),
         Err(e) => return Err(format!("cannot read {}: {e}", out.display())),
@@ -452,7 +471,7 @@ fn resume(out: &std::path::Path) -> Result<Vec<itags::experiment::Record>, Strin
         keep.push('\n');
     }
     if keep != text {
-        std::fs::write(out, &keep).map_err(|e| format!("cannot write {}: {e}", out.display()))?;
+        write_file(out, keep.as_bytes())?;
     }
     Ok(results.records)
 }

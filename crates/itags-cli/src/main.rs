@@ -18,23 +18,6 @@ macro_rules! say_raw {
     }};
 }
 
-/// `println!` that cannot panic: output cut short by a closed pipe
-/// (`itags solve ... | head`) is the reader's choice, not a crash.
-macro_rules! out {
-    ($($arg:tt)*) => {{
-        use std::io::Write as _;
-        let _ = writeln!(std::io::stdout(), $($arg)*);
-    }};
-}
-
-/// `print!` that cannot panic (see [`out!`]).
-macro_rules! out_raw {
-    ($($arg:tt)*) => {{
-        use std::io::Write as _;
-        let _ = write!(std::io::stdout(), $($arg)*);
-    }};
-}
-
 mod common;
 mod experiment;
 mod generate;
@@ -42,6 +25,7 @@ mod import;
 mod path;
 mod render;
 mod schedule;
+mod signal;
 mod solve;
 mod validate;
 mod verify;
@@ -64,6 +48,11 @@ use itags::solve::{Algorithm, PlannerKind};
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// The largest file read (a problem, solution, allocation, map or
+    /// results file), e.g. 4GiB: a larger one, or a device or pipe that
+    /// gives more, is refused before it fills the memory.
+    #[arg(long, global = true, default_value = "1GiB", value_parser = itags::solve::parse_bytes)]
+    max_file_size: u64,
 }
 
 #[derive(Subcommand)]
@@ -164,7 +153,8 @@ enum Command {
         /// Memory limit of each run (what its search holds), e.g. 2GiB.
         #[arg(long, allow_negative_numbers = true, default_value = "2GiB", value_parser = itags::solve::parse_bytes)]
         memory_limit: u64,
-        /// Runs at a time (each run also schedules in parallel).
+        /// Runs at a time (each run also schedules in parallel); at most
+        /// the runs to do and the machine's cores.
         #[arg(long, allow_negative_numbers = true, default_value_t = 1, value_parser = at_least_one::<usize>)]
         jobs: usize,
         /// Seed of every run.
@@ -300,8 +290,9 @@ pub struct SolveArgs {
     /// Limit on expanded search nodes.
     #[arg(long, allow_negative_numbers = true, value_parser = at_least_one::<u64>)]
     node_limit: Option<u64>,
-    /// Seconds per time step of the baselines (cfla, cfla2, ccf).
-    #[arg(long, allow_negative_numbers = true, default_value = "1", value_parser = common::positive_seconds)]
+    /// Seconds per time step of the baselines (cfla, cfla2, ccf), 0.001
+    /// to 1e9.
+    #[arg(long, allow_negative_numbers = true, default_value = "1", value_parser = common::step)]
     step: f64,
     /// Limit on memory, e.g. 4GiB or 500MB: on what the search holds, and
     /// on the whole process's resident memory [default: 2GiB].
@@ -336,7 +327,8 @@ pub struct GenerateArgs {
     /// How many problems.
     #[arg(long, allow_negative_numbers = true, default_value_t = 1, value_parser = at_least_one::<u64>)]
     count: u64,
-    /// Seed of the first problem; the others take the next seeds.
+    /// Seed of the first problem; the others take the next seeds (after
+    /// 18446744073709551615 comes 0).
     #[arg(long, allow_negative_numbers = true, default_value_t = 0)]
     seed: u64,
     /// Robots per problem, `N` or `LO..HI` (default 6..12; mrta 3).
@@ -398,7 +390,27 @@ fn share(text: &str) -> Result<f64, String> {
 }
 
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        // --help and --version into a file or pipe: written as every other
+        // output, each error checked (clap's own printing ignores them).
+        Err(e) if !e.use_stderr() && !std::io::IsTerminal::is_terminal(&std::io::stdout()) => {
+            return match common::print(&e.render().to_string()) {
+                Ok(()) => ExitCode::from(common::EXIT_OK),
+                Err(w) => w.exit(),
+            };
+        }
+        Err(e) => e.exit(),
+    };
+    let max_file_size = cli.max_file_size;
+    itags::files::set_max_file_size(max_file_size);
+    // `solve` and `experiment` answer signals their own way.
+    if !matches!(
+        cli.command,
+        Command::Solve(_) | Command::Experiment { action: None, .. }
+    ) {
+        signal::exit_on_interrupt();
+    }
     match cli.command {
         Command::Validate { files, quiet } => validate::validate(&files, quiet),
         Command::Path {
@@ -476,6 +488,9 @@ fn main() -> ExitCode {
             ]);
             if let Some(i) = improve {
                 arguments.extend(["--improve".to_string(), i.to_string()]);
+            }
+            if max_file_size != itags::files::DEFAULT_MAX_FILE_SIZE {
+                arguments.extend(["--max-file-size".to_string(), max_file_size.to_string()]);
             }
             let cluster = slurm.map(|dir| experiment::Cluster {
                 dir,

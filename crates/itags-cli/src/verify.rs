@@ -9,7 +9,7 @@ pub fn verify(problem: &std::path::Path, solution: &std::path::Path) -> ExitCode
         return ExitCode::from(EXIT_INVALID);
     };
     let name = solution.display().to_string();
-    let text = match std::fs::read_to_string(solution) {
+    let text = match itags::files::read_text(solution) {
         Ok(t) => t,
         Err(e) => {
             say!("error: cannot read {name}: {e}");
@@ -24,18 +24,26 @@ pub fn verify(problem: &std::path::Path, solution: &std::path::Path) -> ExitCode
         }
     };
     let violations = itags::solution::verify(&p, &file);
+    let mut text = String::new();
     for v in &violations {
-        out!("{name}: {v}");
+        text.push_str(&format!("{name}: {v}\n"));
     }
-    if violations.is_empty() {
-        out!("{name}: valid: makespan {}", file.makespan.unwrap_or(0.0));
-        ExitCode::from(EXIT_OK)
+    let code = if violations.is_empty() {
+        text.push_str(&format!(
+            "{name}: valid: makespan {}\n",
+            file.makespan.unwrap_or(0.0)
+        ));
+        EXIT_OK
     } else {
-        out!(
-            "{name}: invalid: {} violation{}",
+        text.push_str(&format!(
+            "{name}: invalid: {} violation{}\n",
             violations.len(),
             if violations.len() == 1 { "" } else { "s" }
-        );
-        ExitCode::from(EXIT_INVALID)
+        ));
+        EXIT_INVALID
+    };
+    match print(&text) {
+        Ok(()) => ExitCode::from(code),
+        Err(e) => e.exit(),
     }
 }
