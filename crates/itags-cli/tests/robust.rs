@@ -504,3 +504,81 @@ fn sigterm_during_another_command_exits_130() {
     assert!(!solution.exists());
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// The largest peak resident memory of any child this test process has
+/// waited for, bytes (Linux reports kilobytes). An upper bound on one
+/// child's: tests run side by side, and every one of them counts.
+#[cfg(target_os = "linux")]
+fn children_peak_bytes() -> u64 {
+    // SAFETY: getrusage only writes the struct it is given.
+    let mut usage: libc::rusage = unsafe { std::mem::zeroed() };
+    assert_eq!(
+        unsafe { libc::getrusage(libc::RUSAGE_CHILDREN, &mut usage) },
+        0
+    );
+    usage.ru_maxrss as u64 * 1024
+}
+
+/// examples/tiny.json with `n` robots, alternately of its two species, on
+/// a grid a centimetre apart (the reproducers of issue 24).
+fn tiny_with_robots(dir: &std::path::Path, n: usize) -> std::path::PathBuf {
+    let text = std::fs::read_to_string(examples().join("tiny.json")).unwrap();
+    let mut p: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let species: Vec<String> = p["species"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s["name"].as_str().unwrap().to_string())
+        .collect();
+    p["robots"] = (0..n)
+        .map(|i| {
+            serde_json::json!({
+                "name": format!("r{i}"),
+                "species": species[i % species.len()],
+                "at": [(i % 1000) as f64 * 0.01, (i / 1000) as f64 * 0.01],
+            })
+        })
+        .collect();
+    let path = dir.join(format!("tiny-{n}.json"));
+    std::fs::write(&path, p.to_string()).unwrap();
+    path
+}
+
+/// 40,000 robots aborted in the motion layer (a dense table of every pair
+/// of points: 38 GB); 10,000 peaked at 4.7 GB under a 1 GiB limit. Each
+/// now ends with an answer or at a limit, within the memory limit, and
+/// near its time limit (the bound is generous: this machine is shared).
+#[cfg(target_os = "linux")]
+#[test]
+fn large_teams_end_within_the_limits() {
+    let dir = std::env::temp_dir().join(format!("itags-cli-large-teams-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for n in [10_000, 20_000] {
+        let problem = tiny_with_robots(&dir, n);
+        let out = dir.join(format!("tiny-{n}.solution.json"));
+        let clock = std::time::Instant::now();
+        let run = itags()
+            .arg("solve")
+            .arg(&problem)
+            .args(["--time-limit", "3", "--memory-limit", "1GiB", "-o"])
+            .arg(&out)
+            .output()
+            .unwrap();
+        let seconds = clock.elapsed().as_secs_f64();
+        let stderr = String::from_utf8_lossy(&run.stderr);
+        let code = run.status.code();
+        assert!(
+            matches!(code, Some(0) | Some(3)),
+            "{n} robots: {code:?}\n{stderr}"
+        );
+        let peak = children_peak_bytes();
+        assert!(peak < 1100 << 20, "{n} robots: peak {peak} bytes\n{stderr}");
+        assert!(seconds < 3.0 + 10.0, "{n} robots: {seconds} s\n{stderr}");
+        if code == Some(0) {
+            common::assert_verified(&problem, &out);
+        } else {
+            assert!(stderr.contains("limit"), "{stderr}");
+        }
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -3,8 +3,9 @@
 //!
 //! Each species moves in the free space of its (space, radius) pair; species
 //! that share both share one [`FreeSpace`] and one planner. Answers between
-//! the problem's points (failures too) are memoised in a dense symmetric
-//! table per free space, safe to share between threads.
+//! the problem's points (failures too) are memoised per free space, in a
+//! symmetric table safe to share between threads (dense while small,
+//! hashed by pair beyond: see `memo.rs`).
 //!
 //! ```
 //! use itags::motion::{Motion, PlannerKind};
@@ -22,12 +23,15 @@
 mod astar;
 mod freespace;
 pub mod lazy_prm;
+mod memo;
 mod roadmap;
 pub mod straight;
 pub mod visibility;
 
 use std::sync::atomic::{AtomicU64, Ordering};
-use std::sync::{Arc, OnceLock};
+use std::sync::Arc;
+
+use memo::Memo;
 use std::time::Instant;
 
 pub use freespace::{Corner, FreeSpace, NotFree, PLANNER_CLEARANCE_SLACK};
@@ -151,8 +155,8 @@ type Answer = Result<Route, MotionError>;
 struct SpaceEntry {
     space: Arc<FreeSpace>,
     planner: Box<dyn SpacePlanner>,
-    /// Triangular table over point pairs (i <= j).
-    memo: Vec<OnceLock<Answer>>,
+    /// Answers by point pair (i <= j).
+    memo: Memo<Answer>,
 }
 
 /// Counters of the motion layer, for a solution's stats.
@@ -298,7 +302,7 @@ impl Motion {
                 .map(|(i, space)| SpaceEntry {
                     planner: make(space.clone(), seed_for(seed, i), area),
                     space,
-                    memo: (0..n * (n + 1) / 2).map(|_| OnceLock::new()).collect(),
+                    memo: Memo::new(n),
                 })
                 .collect(),
             queries: AtomicU64::new(0),
@@ -312,38 +316,45 @@ impl Motion {
         &self.spaces[self.species_space[species.index()]].space
     }
 
-    fn answer(&self, species: SpeciesId, a: PointId, b: PointId) -> &Answer {
+    /// `f` of the memoised answer between `a` and `b`, planned if new.
+    fn answer<T>(
+        &self,
+        species: SpeciesId,
+        a: PointId,
+        b: PointId,
+        f: impl FnOnce(&Answer) -> T,
+    ) -> T {
         self.queries.fetch_add(1, Ordering::Relaxed);
         let entry = &self.spaces[self.species_space[species.index()]];
         let (i, j) = (a.index().min(b.index()), a.index().max(b.index()));
-        let n = self.points.len();
-        let slot = &entry.memo[i * n - i * (i + 1) / 2 + j];
-        if let Some(answer) = slot.get() {
-            self.hits.fetch_add(1, Ordering::Relaxed);
-            return answer;
-        }
-        // Exactly one caller plans each slot; one that waited for another
-        // thread's answer counts as a hit, so the counts never depend on
-        // timing.
-        let mut planned = false;
-        let answer = slot.get_or_init(|| {
-            planned = true;
-            let t = Instant::now();
-            let answer = entry
-                .planner
-                .plan(self.points[i], self.points[j])
-                .map(|path| Route {
-                    length: polyline_length(&path),
-                    path: path.into(),
-                });
-            self.planning_nanos
-                .fetch_add(t.elapsed().as_nanos() as u64, Ordering::Relaxed);
-            answer
-        });
-        if !planned {
-            self.hits.fetch_add(1, Ordering::Relaxed);
-        }
-        answer
+        entry.memo.with(i, j, |slot| {
+            if let Some(answer) = slot.get() {
+                self.hits.fetch_add(1, Ordering::Relaxed);
+                return f(answer);
+            }
+            // Exactly one caller plans each slot; one that waited for
+            // another thread's answer counts as a hit, so the counts never
+            // depend on timing.
+            let mut planned = false;
+            let answer = slot.get_or_init(|| {
+                planned = true;
+                let t = Instant::now();
+                let answer = entry
+                    .planner
+                    .plan(self.points[i], self.points[j])
+                    .map(|path| Route {
+                        length: polyline_length(&path),
+                        path: path.into(),
+                    });
+                self.planning_nanos
+                    .fetch_add(t.elapsed().as_nanos() as u64, Ordering::Relaxed);
+                answer
+            });
+            if !planned {
+                self.hits.fetch_add(1, Ordering::Relaxed);
+            }
+            f(answer)
+        })
     }
 
     /// Length of the path between two of the problem's points.
@@ -353,10 +364,9 @@ impl Motion {
         from: PointId,
         to: PointId,
     ) -> Result<f64, MotionError> {
-        self.answer(species, from, to)
-            .as_ref()
-            .map(|r| r.length)
-            .map_err(Clone::clone)
+        self.answer(species, from, to, |a| {
+            a.as_ref().map(|r| r.length).map_err(Clone::clone)
+        })
     }
 
     /// The path between two of the problem's points, from `from` to `to`.
@@ -366,11 +376,9 @@ impl Motion {
         from: PointId,
         to: PointId,
     ) -> Result<Vec<Point>, MotionError> {
-        let route = self
-            .answer(species, from, to)
-            .as_ref()
-            .map_err(Clone::clone)?;
-        let mut path = route.path.to_vec();
+        let mut path = self.answer(species, from, to, |a| {
+            a.as_ref().map(|r| r.path.to_vec()).map_err(Clone::clone)
+        })?;
         if from.index() > to.index() {
             path.reverse();
         }

@@ -7,6 +7,11 @@ use super::Search;
 use crate::bytes::{bytes_text, resident_bytes};
 use crate::stop::CANCELLED;
 
+/// What a child takes while its expansion is under way, besides its node
+/// and its entry in the seen table: its candidate pair, trait mismatch,
+/// floor, tie value and makespan.
+const CHILD_BYTES: u64 = 48;
+
 impl<F: FnMut(&Progress)> Search<'_, F> {
     /// The cancel flag, the time and node limits, checked as each node is
     /// popped.
@@ -27,7 +32,30 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
             let n = self.stats.expanded;
             return Some(format!("node limit of {n} expansions reached"));
         }
-        None
+        self.room_for_an_expansion()
+    }
+
+    /// The memory limit, before an expansion: whether the process has room
+    /// for the most children one can generate (every robot on every task),
+    /// with their keys while they are scheduled, their places in the open
+    /// list and the seen table, and those tables' growth. Checked before,
+    /// not only after, since one expansion of a large team (1000 x 1000: a
+    /// million children) can take more than the whole limit at once.
+    fn room_for_an_expansion(&self) -> Option<String> {
+        let limit = self.options.resident_limit?;
+        let children = self.problem.robots().len() * self.problem.tasks().len();
+        let ahead = (children as u64)
+            .saturating_mul(NODE_BYTES + SEEN_BYTES + CHILD_BYTES)
+            .saturating_add(self.growth_ahead(children));
+        let r = resident_bytes().filter(|&r| r.saturating_add(ahead) > limit)?;
+        Some(format!(
+            "memory limit of {} reached: the process holds {}, and the next expansion may take {} more ({} open nodes, {} allocations seen)",
+            bytes_text(limit),
+            bytes_text(r),
+            bytes_text(ahead),
+            self.open.len(),
+            self.seen.len(),
+        ))
     }
 
     /// The memory and open-list limits, checked after each expansion.

@@ -200,6 +200,10 @@ struct Checker<'a> {
     traits: Names<'a>,
     spaces: Vec<String>,
     points: Vec<Point>,
+    /// Each distinct point's id, by its coordinates' bits (-0 read as 0,
+    /// which equals it): a search through `points` made validation
+    /// quadratic in the robots and tasks.
+    point_ids: std::collections::HashMap<(u64, u64), PointId>,
 }
 
 /// The document root, where every path starts.
@@ -241,6 +245,7 @@ impl<'a> Checker<'a> {
             traits,
             spaces: Vec::new(),
             points: Vec::new(),
+            point_ids: std::collections::HashMap::new(),
         }
     }
 
@@ -259,13 +264,12 @@ impl<'a> Checker<'a> {
     }
 
     fn point_id(&mut self, p: Point) -> PointId {
-        match self.points.iter().position(|&q| q == p) {
-            Some(i) => PointId::from(i),
-            None => {
-                self.points.push(p);
-                PointId::from(self.points.len() - 1)
-            }
-        }
+        let key = ((p.x + 0.0).to_bits(), (p.y + 0.0).to_bits());
+        let points = &mut self.points;
+        *self.point_ids.entry(key).or_insert_with(|| {
+            points.push(p);
+            PointId::from(points.len() - 1)
+        })
     }
 
     /// A finite number that must be >= 0 (or > 0 when `positive`) and at
