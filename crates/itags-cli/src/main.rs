@@ -403,7 +403,13 @@ fn main() -> ExitCode {
         Err(e) => e.exit(),
     };
     let max_file_size = cli.max_file_size;
-    itags::files::set_max_file_size(max_file_size);
+    // A run held to a memory limit reads no file larger than it either (a
+    // device such as /dev/zero would otherwise fill the cap first).
+    let memory = match &cli.command {
+        Command::Solve(args) => args.memory_limit,
+        _ => None,
+    };
+    itags::files::set_max_file_size(memory.map_or(max_file_size, |m| m.min(max_file_size)));
     // `solve` and `experiment` answer signals their own way.
     if !matches!(
         cli.command,

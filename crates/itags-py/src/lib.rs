@@ -542,6 +542,20 @@ fn read_results<'py>(py: Python<'py>, path: PathBuf) -> PyResult<Bound<'py, PyLi
     Ok(out)
 }
 
+/// Sets the cap on the size of every file read from now on (problems,
+/// solutions, maps, results files), in bytes or as text such as "4GiB"; a
+/// larger file is refused with an `OSError` before it is read. The default
+/// is 1 GiB, as on the command line (`--max-file-size`). Returns the cap
+/// that was in force.
+#[pyfunction]
+fn set_max_file_size(size: &Bound<'_, PyAny>) -> PyResult<u64> {
+    let bytes = itags::solve::parse_bytes(&text_of(size)?)
+        .map_err(|e| PyValueError::new_err(format!("set_max_file_size: {e}")))?;
+    let before = itags::files::max_file_size();
+    itags::files::set_max_file_size(bytes);
+    Ok(before)
+}
+
 /// A document (a problem, a solution, any JSON value) as the text the
 /// command line writes: the same layout, byte for byte.
 #[pyfunction]
@@ -566,6 +580,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(render, m)?)?;
     m.add_function(wrap_pyfunction!(run_config, m)?)?;
     m.add_function(wrap_pyfunction!(read_results, m)?)?;
+    m.add_function(wrap_pyfunction!(set_max_file_size, m)?)?;
     m.add_function(wrap_pyfunction!(to_json, m)?)?;
     Ok(())
 }

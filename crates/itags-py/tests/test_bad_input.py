@@ -122,3 +122,22 @@ def test_arguments_of_the_wrong_type_raise_type_or_value_errors():
         itags.generate("mrta", seed=-3)
     with pytest.raises(ValueError, match="past the last seed"):
         itags.generate("mrta", count=2, seed=2**64 - 1)
+
+
+def test_files_past_the_cap_are_refused_before_they_are_read(tmp_path):
+    """A file larger than the cap raises OSError naming the cap; the cap is
+    raised back, and the same file then loads."""
+    problem = tmp_path / "tiny.json"
+    problem.write_text((EXAMPLES / "tiny.json").read_text())
+    size = problem.stat().st_size
+    before = itags.set_max_file_size(size - 1)
+    try:
+        assert before == 1 << 30
+        with pytest.raises(OSError, match="set_max_file_size"):
+            itags.validate(str(problem))
+        assert itags.set_max_file_size(str(size)) == size - 1
+        assert itags.solve(str(problem))["status"] == "solved"
+        with pytest.raises(ValueError, match="set_max_file_size"):
+            itags.set_max_file_size("lots")
+    finally:
+        itags.set_max_file_size(before)

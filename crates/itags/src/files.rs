@@ -95,7 +95,8 @@ fn too_large(size: Option<u64>, cap: u64) -> std::io::Error {
         std::io::ErrorKind::InvalidData,
         format!(
             "it is {size}, more than the {} allowed for a file read; if the file is right, \
-             raise the cap (itags --max-file-size SIZE, or itags::files::set_max_file_size)",
+             raise the cap (itags --max-file-size SIZE; itags.set_max_file_size in Python; \
+             itags::files::set_max_file_size in Rust)",
             sized(cap)
         ),
     )

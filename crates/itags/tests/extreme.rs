@@ -71,7 +71,7 @@ fn config(cases: u32, seed: u64) -> Config {
 
 proptest! {
     // About 40 % of the cases are accepted; 256 take about 2 s.
-    #![proptest_config(config(256, 20250101))]
+    #![proptest_config(config(256 * common::fuzz_scale(), 20250101))]
 
     #[test]
     fn extreme_problems_are_rejected_or_solve_and_verify(spec in spec()) {

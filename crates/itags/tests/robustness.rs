@@ -60,7 +60,7 @@ fn byte_mutations_never_panic() {
     for (i, (_, text)) in example_texts().into_iter().enumerate() {
         let mut rng = Pcg64Mcg::seed_from_u64(1000 + i as u64);
         let mut tally = Tally::default();
-        for _ in 0..600 {
+        for _ in 0..600 * common::fuzz_scale() {
             if let Some(t) = byte_mutant(&text, &mut rng) {
                 check(&t, &mut tally);
             }
@@ -75,7 +75,7 @@ fn structural_mutations_never_panic() {
         let mutants = Structural::new(&text);
         let mut rng = Pcg64Mcg::seed_from_u64(2000 + i as u64);
         let mut tally = Tally::default();
-        for _ in 0..800 {
+        for _ in 0..800 * common::fuzz_scale() {
             check(&mutants.mutant(&mut rng), &mut tally);
         }
         eprintln!("{name}: {tally:?}");

@@ -15,7 +15,7 @@ _Point = Union[Tuple[float, float], Sequence[float], str]
 _Algorithm = Literal["itags", "sequential", "exact", "cfla", "cfla2", "ccf"]
 _Planner = Literal["visibility", "lazy-prm", "straight"]
 
-__all__ = ["ProblemWarning", "ValidationError", "__version__", "generate", "path", "read_results", "render", "run", "schedule", "solve", "to_json", "validate", "verify"]
+__all__ = ["ProblemWarning", "ValidationError", "__version__", "generate", "path", "read_results", "render", "run", "schedule", "set_max_file_size", "solve", "to_json", "validate", "verify"]
 
 __version__: str
 
@@ -96,4 +96,5 @@ def run(
     name: Optional[str] = None,
 ) -> _Document: ...
 def read_results(path: Union[str, "os.PathLike[str]"]) -> List[_Document]: ...
+def set_max_file_size(size: Union[int, str]) -> int: ...
 def to_json(document: Any) -> str: ...

@@ -7,6 +7,22 @@ pub mod verify;
 
 use std::path::PathBuf;
 
+/// How many times the usual number of cases the fuzz tests run:
+/// `ITAGS_FUZZ_SCALE` (a whole number, default 1), so that a long run
+/// (`ITAGS_FUZZ_SCALE=100 cargo test --release --test extreme`) goes
+/// further than CI's.
+#[allow(dead_code)] // each test file uses what it needs
+pub fn fuzz_scale() -> u32 {
+    match std::env::var("ITAGS_FUZZ_SCALE") {
+        Err(_) => 1,
+        Ok(v) => v
+            .parse::<u32>()
+            .ok()
+            .filter(|&n| n >= 1)
+            .unwrap_or_else(|| panic!("ITAGS_FUZZ_SCALE={v:?}: give a whole number from 1")),
+    }
+}
+
 /// The RoboCup Rescue test map bundled in `examples/maps/robocup-test`
 /// (canonical path); a missing fixture fails the test.
 #[allow(dead_code)] // each test file uses what it needs
