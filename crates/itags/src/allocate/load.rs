@@ -128,8 +128,9 @@ mod tests {
                 outcome.schedule.unwrap().makespan,
             );
             let motion = Motion::new(&problem, PlannerKind::Visibility, 0);
-            let reach = reachability(&problem, &motion, PlannerKind::Visibility).unwrap();
-            let essential_sets = reach.essential(&problem);
+            let never = crate::stop::Deadline::default();
+            let reach = reachability(&problem, &motion, PlannerKind::Visibility, &never).unwrap();
+            let essential_sets = reach.essential(&problem, &never).unwrap();
             essential += essential_sets.iter().filter(|e| !e.is_empty()).count();
             let load = Load::new(&problem, essential_sets);
             let slack = 1e-9 * makespan;

@@ -385,7 +385,11 @@ pub struct Progress {
 /// task, on a planner that finds a path whenever there is one, must bring
 /// what it requires). Generators use it to leave out hopeless problems.
 pub fn unreachable(problem: &Problem, motion: &Motion) -> Option<String> {
-    reach::reachability(problem, motion, PlannerKind::Visibility).err()
+    let never = crate::stop::Deadline::default();
+    match reach::reachability(problem, motion, PlannerKind::Visibility, &never) {
+        Err(reach::Unreached::Infeasible(reason)) => Some(reason),
+        Ok(_) | Err(reach::Unreached::Stopped) => None,
+    }
 }
 
 /// A first answer by best insertion from the empty allocation (see

@@ -17,7 +17,7 @@ use super::children::{children, schedule_children, timed, Expansion, Makespan};
 use super::heuristics::{apr_of, nsq, tetaq};
 use super::load::Load;
 use super::nodes::{member_hash, Expanded, Node, Origin, Seen, NODE_BYTES, SEEN_BYTES};
-use super::reach::{reachability, Reach};
+use super::reach::{prepare, Reach, Unreached, PHASE};
 use super::{
     time_limit_reached, Evaluate, FoundBy, Progress, SearchOptions, SearchOutcome, SearchStats,
 };
@@ -141,14 +141,19 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
         if self.deadline.cancelled() {
             return (Status::Limit, Some(CANCELLED.to_string()), None);
         }
+        let deadline = &self.deadline;
         match timed(&mut self.scheduling, || {
-            reachability(problem, motion, planner)
+            prepare(problem, motion, planner, deadline)
         }) {
-            Ok(reach) => {
-                self.load = Some(Load::new(problem, reach.essential(problem)));
+            Ok((reach, load)) => {
+                self.load = Some(load);
                 self.reach = Some(reach);
             }
-            Err(reason) => return (Status::Infeasible, Some(reason), None),
+            Err(Unreached::Infeasible(reason)) => return (Status::Infeasible, Some(reason), None),
+            Err(Unreached::Stopped) => {
+                let why = self.limit_before_expanding();
+                return self.at_limit(why.map(|why| format!("{why} {PHASE}")));
+            }
         }
         if let Err(e) = self.push_root() {
             return (Status::Infeasible, Some(e), None);
