@@ -128,14 +128,16 @@ pub(super) fn schedule_children(
             let all = batched(&every, &e.deadline, schedule)?;
             return Some((Some(parent.clone()), all));
         };
-        let mut out: Vec<Makespan> = e
-            .candidates
-            .par_iter()
-            .map(|&(t, r)| match estimator.makespan(r, t) {
+        // Estimates plan paths too (a robot's first move, at the root):
+        // batched, so that the deadline cuts them short as well.
+        let every: Vec<usize> = (0..e.candidates.len()).collect();
+        let mut out = batched(&every, &e.deadline, |i| {
+            let (t, r) = e.candidates[i];
+            match estimator.makespan(r, t) {
                 Ok(m) => Makespan::Estimated(m),
                 Err(_) => Makespan::Scheduled(None),
-            })
-            .collect();
+            }
+        })?;
         let mut ranked: Vec<(f64, usize)> = out
             .iter()
             .enumerate()
