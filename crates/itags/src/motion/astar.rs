@@ -51,7 +51,10 @@ impl PartialOrd for Entry {
 /// as in Dijkstra's algorithm, which keeps the queue small);
 /// `valid(u, v)` says whether an edge may be used (called lazily, at most
 /// once per edge and search); `heuristic(v)` must never overestimate the
-/// remaining cost. Returns the nodes of the path and its cost.
+/// remaining cost. Returns the nodes of the path and its cost. Of paths of
+/// equal cost the one found is the same whichever edges are known valid
+/// (only entries strictly worse than a known one are dropped), so that a
+/// query's path does not depend on the queries before it.
 pub fn lazy_astar(
     n: usize,
     start: usize,
@@ -91,7 +94,7 @@ pub fn lazy_astar(
         neighbours(e.node, (e.parent != NONE).then_some(e.parent), &mut buf);
         for &(v, w, checked) in &buf {
             let g = e.g + w;
-            if closed[v] || g >= best[v] {
+            if closed[v] || g > best[v] {
                 continue;
             }
             if checked {
@@ -141,5 +144,35 @@ mod tests {
         )
         .unwrap();
         assert_eq!((path, cost), (vec![0, 1, 2], 2.0));
+    }
+
+    #[test]
+    fn ties_break_the_same_way_whichever_edges_are_known_valid() {
+        // Two paths of cost 2 from 0 to 3: by 2 (reached first) and by 1.
+        // Knowing edge 2-3 valid before the search must not make it win:
+        // the planners memoise edge checks across queries, so a path must
+        // not depend on which queries came before.
+        let edges = [(0, 1, 1.0), (1, 3, 1.0), (0, 2, 0.5), (2, 3, 1.5)];
+        let search = |known: bool| {
+            lazy_astar(
+                4,
+                0,
+                3,
+                |u, _parent, out: &mut Vec<(usize, f64, bool)>| {
+                    for &(a, b, w) in &edges {
+                        let checked = known && (a, b) == (2, 3);
+                        if a == u {
+                            out.push((b, w, checked))
+                        } else if b == u {
+                            out.push((a, w, checked))
+                        }
+                    }
+                },
+                |_, _| true,
+                |_| 0.0,
+            )
+        };
+        assert_eq!(search(false), Some((vec![0, 1, 3], 2.0)));
+        assert_eq!(search(true), search(false));
     }
 }
