@@ -553,7 +553,7 @@ fn tiny_with_robots(dir: &std::path::Path, n: usize) -> std::path::PathBuf {
 fn large_teams_end_within_the_limits() {
     let dir = std::env::temp_dir().join(format!("itags-cli-large-teams-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    for n in [10_000, 20_000] {
+    for n in [10_000, 40_000] {
         let problem = tiny_with_robots(&dir, n);
         let out = dir.join(format!("tiny-{n}.solution.json"));
         let clock = std::time::Instant::now();
