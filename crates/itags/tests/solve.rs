@@ -306,7 +306,8 @@ fn limits_end_the_run_with_a_status() {
     assert!(why.contains("the search holds"), "{why}");
 
     // The resident limit: this test process holds far more than 1 MiB, so
-    // the first expansion ends the run, naming the process's memory.
+    // the run ends before its first expansion, naming the process's memory
+    // and what the expansion could take.
     if cfg!(target_os = "linux") {
         let tight = SolveOptions {
             resident_limit: Some(1 << 20),
@@ -314,12 +315,13 @@ fn limits_end_the_run_with_a_status() {
         };
         let r = Solver::new(&p, tight).solve();
         assert_eq!(r.status, Status::Limit);
-        assert_eq!(r.stats.expanded, 1);
+        assert_eq!(r.stats.expanded, 0);
         let why = r.reason.unwrap();
         assert!(
             why.contains("memory limit of 1.0 MiB reached: the process holds"),
             "{why}"
         );
+        assert!(why.contains("the next expansion may take"), "{why}");
         // And a roomy one changes nothing.
         let roomy = SolveOptions {
             resident_limit: Some(1 << 40),
