@@ -328,12 +328,13 @@ fn solve_prints_a_verified_solution_and_documented_exit_codes() {
         "{reason}"
     );
     // Held against the search's own count and the process's resident
-    // memory (which is megabytes: the first expansion ends it).
+    // memory (which is megabytes: the run ends before its first
+    // expansion).
     if reason.contains("the search holds") {
         assert!(v["stats"]["memory_peak_bytes"].as_u64().unwrap() > 20 << 10);
     } else {
         assert!(reason.contains("the process holds"), "{reason}");
-        assert_eq!(v["stats"]["nodes_expanded"], 1);
+        assert_eq!(v["stats"]["nodes_expanded"], 0);
     }
     let out = itags()
         .arg("solve")
