@@ -310,7 +310,8 @@ impl Scenario {
         let mut s = Scenario::default();
         let ground = SpaceId::from(0);
         let geometry = map.geometry(ground);
-        let stands = |p: Point| geometry.stand(ground, p, radius).is_ok();
+        let boxes = geometry.boxes();
+        let stands = |p: Point| geometry.stand_among(&boxes, ground, p, radius).is_ok();
         for (name, _) in map.places.iter().filter(|(_, p)| stands(*p)) {
             let kind = name.rsplit_once('-').map_or(name.as_str(), |(k, _)| k);
             let list = match kind {

@@ -268,26 +268,65 @@ impl PolygonMap {
     /// blocks the space; for regions only the centre is checked (a disc may
     /// straddle adjacent regions; the motion layer checks the union exactly).
     pub fn stand(&self, space: SpaceId, p: Point, r: f64) -> Result<(), Blocked> {
+        self.stand_among(&self.boxes(), space, p, r)
+    }
+
+    /// The bounding boxes of the map's obstacles and regions, so that many
+    /// [`PolygonMap::stand_among`] calls skip the polygons far away (a city
+    /// has thousands; validation asks for every robot and task point).
+    pub fn boxes(&self) -> MapBoxes {
+        let of = |ring: &[Point]| Rect::around(ring.iter().copied()).unwrap_or(self.bounds);
+        MapBoxes {
+            obstacles: self.obstacles.iter().map(|o| of(&o.polygon)).collect(),
+            regions: self.regions.iter().map(|g| of(&g.polygon)).collect(),
+        }
+    }
+
+    /// [`PolygonMap::stand`], with this map's [`PolygonMap::boxes`].
+    pub fn stand_among(
+        &self,
+        boxes: &MapBoxes,
+        space: SpaceId,
+        p: Point,
+        r: f64,
+    ) -> Result<(), Blocked> {
         if !self.bounds.contains_disc(p, r) {
             return Err(Blocked::OutsideBounds);
         }
+        // A box grown by more than the radius (a metre more, far beyond
+        // rounding) that misses the centre cannot hold a polygon the disc
+        // touches.
+        let near = |b: &Rect| b.expanded(r + 1.0).contains_disc(p, 0.0);
         if let Some(i) = self
             .obstacles
             .iter()
-            .position(|o| o.blocks.contains(&space) && disc_hits_ring(&o.polygon, p, r))
+            .zip(&boxes.obstacles)
+            .position(|(o, b)| {
+                o.blocks.contains(&space) && near(b) && disc_hits_ring(&o.polygon, p, r)
+            })
         {
             return Err(Blocked::Obstacle(i));
         }
         let mut regions = self
             .regions
             .iter()
-            .filter(|g| g.spaces.contains(&space))
+            .zip(&boxes.regions)
+            .filter(|(g, _)| g.spaces.contains(&space))
             .peekable();
-        if regions.peek().is_some() && !regions.any(|g| ring_contains(&g.polygon, p)) {
+        if regions.peek().is_some()
+            && !regions.any(|(g, b)| near(b) && ring_contains(&g.polygon, p))
+        {
             return Err(Blocked::OutsideRegions);
         }
         Ok(())
     }
+}
+
+/// The bounding boxes of a [`PolygonMap`]'s polygons, in its order.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MapBoxes {
+    obstacles: Vec<Rect>,
+    regions: Vec<Rect>,
 }
 
 /// The supported formats of external map files (`map.format`).
@@ -566,5 +605,64 @@ impl Problem {
             self.precedence.len(),
             self.mutex.len()
         )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+
+    /// The boxes only skip polygons: on the RoboCup test city (buildings,
+    /// and roads as regions), at random points and radii, `stand` agrees
+    /// with a check of every polygon.
+    #[test]
+    fn standing_with_boxes_is_standing_against_every_polygon() {
+        let path =
+            Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/maps/robocup-test/map.gml");
+        let map = robocup::load(&path, 1.0).unwrap();
+        let ground = SpaceId::from(0);
+        let geometry = map.geometry(ground);
+        let every = |p: Point, r: f64| -> Result<(), Blocked> {
+            if !geometry.bounds.contains_disc(p, r) {
+                return Err(Blocked::OutsideBounds);
+            }
+            if let Some(i) = geometry
+                .obstacles
+                .iter()
+                .position(|o| o.blocks.contains(&ground) && disc_hits_ring(&o.polygon, p, r))
+            {
+                return Err(Blocked::Obstacle(i));
+            }
+            let regions: Vec<&Region> = (geometry.regions.iter())
+                .filter(|g| g.spaces.contains(&ground))
+                .collect();
+            match regions.is_empty() || regions.iter().any(|g| ring_contains(&g.polygon, p)) {
+                true => Ok(()),
+                false => Err(Blocked::OutsideRegions),
+            }
+        };
+        let b = geometry.bounds;
+        let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(5);
+        let mut outcomes = [0usize; 4];
+        for _ in 0..3000 {
+            let p = Point::new(
+                rng.gen_range(b.min.x..b.max.x),
+                rng.gen_range(b.min.y..b.max.y),
+            );
+            let r = [0.0, 0.5, 1.5, 4.0][rng.gen_range(0..4)];
+            let got = geometry.stand(ground, p, r);
+            assert_eq!(got, every(p, r), "at {p:?}, radius {r}");
+            outcomes[match got {
+                Ok(()) => 0,
+                Err(Blocked::OutsideBounds) => 1,
+                Err(Blocked::Obstacle(_)) => 2,
+                Err(Blocked::OutsideRegions) => 3,
+            }] += 1;
+        }
+        assert!(
+            outcomes[0] > 50 && outcomes[2] > 50 && outcomes[3] > 50,
+            "{outcomes:?}"
+        );
     }
 }

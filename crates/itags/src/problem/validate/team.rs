@@ -7,7 +7,7 @@ use super::{item_name, root, Checker};
 use crate::geometry::num;
 use crate::problem::diagnostic::Diagnostic;
 use crate::problem::traits::unmet;
-use crate::problem::{Blocked, PointId, PolygonMap, Robot, Site, Species, Task};
+use crate::problem::{Blocked, MapBoxes, PointId, PolygonMap, Robot, Site, Species, Task};
 
 /// What the team checks share: the species, the robots whose species and
 /// start resolved, and the map to stand on.
@@ -20,6 +20,8 @@ struct Team<'x> {
     /// Whether every robot resolved.
     complete: bool,
     map: Option<&'x PolygonMap>,
+    /// The map's polygons' boxes, for `stand`.
+    boxes: Option<MapBoxes>,
     /// A ROS map's cells, for messages.
     grid: Option<&'x GridCells>,
 }
@@ -32,8 +34,9 @@ impl Team<'_> {
     /// Whether a robot of species `s` can stand at `p` (always on maps
     /// without polygons).
     fn stand(&self, c: &Checker, s: &Species, p: PointId) -> Result<(), Blocked> {
-        self.map
-            .map_or(Ok(()), |m| m.stand(s.space, c.points[p.index()], s.radius))
+        self.map.zip(self.boxes.as_ref()).map_or(Ok(()), |(m, b)| {
+            m.stand_among(b, s.space, c.points[p.index()], s.radius)
+        })
     }
 }
 
@@ -61,6 +64,7 @@ pub(super) fn team_checks(
         members,
         robots: robots.len(),
         map,
+        boxes: map.map(PolygonMap::boxes),
         grid,
     };
 
