@@ -47,7 +47,12 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
         let ahead = (children as u64)
             .saturating_mul(NODE_BYTES + SEEN_BYTES + CHILD_BYTES)
             .saturating_add(self.growth_ahead(children));
-        let r = resident_bytes().filter(|&r| r.saturating_add(ahead) > limit)?;
+        let held = self.resident.get().or_else(|| {
+            let now = resident_bytes();
+            self.resident.set(now);
+            now
+        });
+        let r = held.filter(|&r| r.saturating_add(ahead) > limit)?;
         Some(format!(
             "memory limit of {} reached: the process holds {}, and the next expansion may take {} more ({} open nodes, {} allocations seen)",
             bytes_text(limit),
@@ -73,7 +78,9 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
             // the seen table grows (both double), so the process does not
             // overshoot the limit in between two checks.
             let ahead = self.growth_ahead(self.last_generated);
-            if let Some(r) = resident_bytes().filter(|&r| r.saturating_add(ahead) > limit) {
+            let held = resident_bytes();
+            self.resident.set(held);
+            if let Some(r) = held.filter(|&r| r.saturating_add(ahead) > limit) {
                 let growth = if r > limit {
                     String::new()
                 } else {

@@ -60,6 +60,7 @@ pub(super) fn run(
         memory: 0,
         seq: 0,
         last_generated: 0,
+        resident: std::cell::Cell::new(None),
         progress,
         last_report: Instant::now(),
         deadline,
@@ -96,6 +97,9 @@ struct Search<'a, F> {
     seq: u64,
     /// Children the last expansion generated.
     last_generated: usize,
+    /// The process's resident bytes when the last expansion ended (read
+    /// once per expansion, not again for each node popped).
+    resident: std::cell::Cell<Option<u64>>,
     progress: F,
     last_report: Instant,
     /// When expansions stop scheduling children: the time limit, or the
