@@ -73,11 +73,11 @@ const CLOCK_BATCH: usize = 2048;
 
 /// `f` of every index in `items`, in parallel and in order; None when
 /// `deadline` passes first.
-fn batched(
+pub(super) fn batched<T: Send>(
     items: &[usize],
     deadline: &Deadline,
-    f: impl Fn(usize) -> Makespan + Sync,
-) -> Option<Vec<Makespan>> {
+    f: impl Fn(usize) -> T + Sync,
+) -> Option<Vec<T>> {
     let mut out = Vec::with_capacity(items.len());
     for batch in items.chunks(CLOCK_BATCH) {
         if deadline.passed() {

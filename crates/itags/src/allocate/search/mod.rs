@@ -13,7 +13,7 @@ mod improve;
 mod incumbent;
 mod limits;
 
-use super::children::{children, schedule_children, timed, Expansion, Makespan};
+use super::children::{batched, children, schedule_children, timed, Expansion, Makespan};
 use super::heuristics::{apr_of, nsq, tetaq};
 use super::load::Load;
 use super::nodes::{member_hash, Expanded, Node, Origin, Seen, NODE_BYTES, SEEN_BYTES};
@@ -414,7 +414,9 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
         });
         let candidates = self.new_children(index, hash);
         let alloc = &self.expanded[index as usize].alloc;
-        let (mismatches, floors, loads) = self.child_keys(alloc, &candidates);
+        let Some((mismatches, floors, loads)) = self.child_keys(alloc, &candidates) else {
+            return false;
+        };
         let key = |i: usize, makespan: f64| self.key(mismatches[i], makespan.max(floors[i]));
         let mut scheduling = 0.0;
         let deadline = self.deadline.clone();
@@ -494,47 +496,58 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
     }
 
     /// Each child's trait mismatch, the floor under its makespan, and (for
-    /// ITAGS_S) its tie value.
+    /// ITAGS_S) its tie value; None when the deadline passes first (a
+    /// child's mismatch sums every task's row: at 1000 x 2000 this pass
+    /// alone ran seconds past the limit).
     fn child_keys(
         &self,
         alloc: &Allocation,
         candidates: &[(TaskId, RobotId)],
-    ) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+    ) -> Option<(Vec<f64>, Vec<f64>, Vec<f64>)> {
         let problem = self.problem;
         let rows: Vec<f64> = (0..problem.tasks().len())
             .map(|t| task_mismatch(problem, alloc, TaskId::from(t)))
             .collect();
-        // Summed afresh over the rows (not updated) so that a met allocation
-        // is exactly 0; only row t differs from the parent's.
-        let mismatches: Vec<f64> = candidates
-            .iter()
-            .map(|&(t, r)| {
-                let row = task_mismatch_with(problem, alloc, t, r);
-                let rows = rows.iter().enumerate();
-                rows.map(|(i, &v)| if i == t.index() { row } else { v })
-                    .sum()
-            })
-            .collect();
         // Under each child's makespan, the work no completion can spare a
         // robot; for ITAGS_S, whose children have no makespan, ties of APR
         // go to the child whose new member has least to do.
-        let (floors, loads): (Vec<f64>, Vec<f64>) = match &self.load {
-            Some(load) => {
-                let busy = load.busy(problem, alloc);
-                let of = |&(t, r): &(TaskId, RobotId)| {
-                    let floor = load.with(problem, &busy, t, r);
-                    let own = if self.options.sequential {
-                        load.own(problem, &busy, t, r)
-                    } else {
-                        0.0
-                    };
-                    (floor, own)
-                };
-                candidates.iter().map(of).unzip()
-            }
-            None => (vec![0.0; candidates.len()], vec![0.0; candidates.len()]),
-        };
-        (mismatches, floors, loads)
+        let busy = self
+            .load
+            .as_ref()
+            .map(|load| (load, load.busy(problem, alloc)));
+        let every: Vec<usize> = (0..candidates.len()).collect();
+        let keys = batched(&every, &self.deadline, |i| {
+            let (t, r) = candidates[i];
+            // Summed afresh over the rows (not updated) so that a met
+            // allocation is exactly 0; only row t differs from the parent's.
+            let row = task_mismatch_with(problem, alloc, t, r);
+            let rows = rows.iter().enumerate();
+            let mismatch: f64 = rows
+                .map(|(i, &v)| if i == t.index() { row } else { v })
+                .sum();
+            let (floor, own) = match &busy {
+                Some((load, busy)) => (
+                    load.with(problem, busy, t, r),
+                    match self.options.sequential {
+                        true => load.own(problem, busy, t, r),
+                        false => 0.0,
+                    },
+                ),
+                None => (0.0, 0.0),
+            };
+            (mismatch, floor, own)
+        })?;
+        let mut out = (
+            Vec::with_capacity(keys.len()),
+            Vec::with_capacity(keys.len()),
+            Vec::with_capacity(keys.len()),
+        );
+        for (m, f, o) in keys {
+            out.0.push(m);
+            out.1.push(f);
+            out.2.push(o);
+        }
+        Some(out)
     }
 
     /// A child into the open list, keyed by TETAQ (ITAGS) or APR (ITAGS_S);
