@@ -69,7 +69,7 @@ pub(super) struct Expansion<'e, 'a> {
 }
 
 /// Children scheduled at once, between two looks at the clock.
-const CLOCK_BATCH: usize = 2048;
+pub(super) const CLOCK_BATCH: usize = 2048;
 
 /// `f` of every index in `items`, in parallel and in order; None when
 /// `deadline` passes first.

@@ -13,7 +13,9 @@ mod improve;
 mod incumbent;
 mod limits;
 
-use super::children::{batched, children, schedule_children, timed, Expansion, Makespan};
+use super::children::{
+    batched, children, schedule_children, timed, Expansion, Makespan, CLOCK_BATCH,
+};
 use super::heuristics::{apr_of, nsq, tetaq};
 use super::load::Load;
 use super::nodes::{member_hash, Expanded, Node, Origin, Seen, NODE_BYTES, SEEN_BYTES};
@@ -515,16 +517,8 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
             .load
             .as_ref()
             .map(|load| (load, load.busy(problem, alloc)));
-        let every: Vec<usize> = (0..candidates.len()).collect();
-        let keys = batched(&every, &self.deadline, |i| {
+        let key_of = |i: usize| {
             let (t, r) = candidates[i];
-            // Summed afresh over the rows (not updated) so that a met
-            // allocation is exactly 0; only row t differs from the parent's.
-            let row = task_mismatch_with(problem, alloc, t, r);
-            let rows = rows.iter().enumerate();
-            let mismatch: f64 = rows
-                .map(|(i, &v)| if i == t.index() { row } else { v })
-                .sum();
             let (floor, own) = match &busy {
                 Some((load, busy)) => (
                     load.with(problem, busy, t, r),
@@ -535,8 +529,23 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
                 ),
                 None => (0.0, 0.0),
             };
-            (mismatch, floor, own)
-        })?;
+            (task_mismatch_with(problem, alloc, t, r), floor, own)
+        };
+        // A few children at once, on this thread: sharing them out would
+        // cost more than it saves.
+        let mut keys: Vec<(f64, f64, f64)> = if candidates.len() <= CLOCK_BATCH {
+            (0..candidates.len()).map(key_of).collect()
+        } else {
+            let every: Vec<usize> = (0..candidates.len()).collect();
+            batched(&every, &self.deadline, key_of)?
+        };
+        let changed: Vec<f64> = keys.iter().map(|k| k.0).collect();
+        for (k, m) in keys
+            .iter_mut()
+            .zip(child_mismatches(&rows, candidates, &changed))
+        {
+            k.0 = m;
+        }
         let mut out = (
             Vec::with_capacity(keys.len()),
             Vec::with_capacity(keys.len()),
@@ -616,6 +625,46 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
     }
 }
 
+/// Each child's trait mismatch: the parent's `rows` summed in task order
+/// with row t replaced by the child's (`changed`, by candidate), bit for bit
+/// what [`trait_mismatch`] gives the child's allocation, so that a met
+/// allocation is exactly 0 and a popped node's number is the one it was
+/// keyed with. Children of one task that change its row to the same value
+/// (robots of one species, say) share its sum,
+/// and each sum starts from the rows before t summed once: the work is a
+/// pass over the later rows per distinct (task, row), not per child (a
+/// sum over every row per child was most of an expansion at 1000 x 2000).
+fn child_mismatches(rows: &[f64], candidates: &[(TaskId, RobotId)], changed: &[f64]) -> Vec<f64> {
+    // The sums of rows[..t], continued as `Iterator::sum` continues them.
+    let mut before = Vec::with_capacity(rows.len() + 1);
+    before.push(std::iter::empty::<f64>().sum::<f64>());
+    for &v in rows {
+        let last = before[before.len() - 1];
+        before.push(last + v);
+    }
+    // Children come grouped by task: the distinct rows of the current one.
+    let (mut task, mut sums): (usize, Vec<(u64, f64)>) = (usize::MAX, Vec::new());
+    candidates
+        .iter()
+        .zip(changed)
+        .map(|(&(t, _), &row)| {
+            let t = t.index();
+            if t != task {
+                (task, sums) = (t, Vec::new());
+            }
+            let bits = row.to_bits();
+            match sums.iter().find(|(b, _)| *b == bits) {
+                Some(&(_, sum)) => sum,
+                None => {
+                    let sum = rows[t + 1..].iter().fold(before[t] + row, |a, &v| a + v);
+                    sums.push((bits, sum));
+                    sum
+                }
+            }
+        })
+        .collect()
+}
+
 /// What an outcome is written for: the run's problem, motion layer,
 /// options and algorithm, and when it began.
 pub(super) struct Run<'a> {
@@ -678,4 +727,58 @@ struct StatsDoc<'s> {
     evaluate: Evaluate,
     #[serde(flatten)]
     stats: &'s SearchStats,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::domain::random::{random_allocation, RandomProblem};
+
+    /// A child's mismatch is bit for bit the allocation's own, as the
+    /// search recomputes it when the child is popped: on random problems,
+    /// for every robot added to every task of full, partial and empty
+    /// allocations (met children exactly 0 among them).
+    #[test]
+    fn child_mismatches_are_those_of_the_childrens_allocations() {
+        let (mut checked, mut met) = (0, 0);
+        for seed in 0..40u64 {
+            let params = RandomProblem {
+                robots: 2 + seed as usize % 5,
+                tasks: 2 + seed as usize % 9,
+                traits: 1 + seed as usize % 4,
+                ..RandomProblem::default()
+            };
+            let (p, _) = Problem::from_file(&params.generate(seed), None).unwrap();
+            let full = random_allocation(&p, seed);
+            let mut partial = full.clone();
+            for t in (0..p.tasks().len()).map(TaskId::from) {
+                if let Some(r) = full.coalition(t).next() {
+                    partial.unassign(t, r);
+                }
+            }
+            for a in [&full, &partial, &Allocation::for_problem(&p)] {
+                let rows: Vec<f64> = (0..p.tasks().len())
+                    .map(|t| task_mismatch(&p, a, TaskId::from(t)))
+                    .collect();
+                let candidates: Vec<(TaskId, RobotId)> = (0..p.tasks().len())
+                    .flat_map(|t| {
+                        (0..p.robots().len()).map(move |r| (TaskId::from(t), RobotId::from(r)))
+                    })
+                    .filter(|&(t, r)| !a.coalition(t).any(|o| o == r))
+                    .collect();
+                let changed: Vec<f64> = candidates
+                    .iter()
+                    .map(|&(t, r)| task_mismatch_with(&p, a, t, r))
+                    .collect();
+                let got = child_mismatches(&rows, &candidates, &changed);
+                for (&(t, r), m) in candidates.iter().zip(got) {
+                    let own = trait_mismatch(&p, &a.with(t, r));
+                    assert_eq!(m.to_bits(), own.to_bits(), "seed {seed}, {t:?} {r:?}");
+                    met += usize::from(own == 0.0);
+                    checked += 1;
+                }
+            }
+        }
+        assert!(checked > 1500 && met > 200, "{checked} checked, {met} met");
+    }
 }
