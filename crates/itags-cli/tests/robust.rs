@@ -7,6 +7,14 @@ mod common;
 
 use common::{examples, itags, succeed};
 
+/// An empty folder of the temporary directory, `name` and the process id.
+fn fresh_dir(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("{name}-{}", std::process::id()));
+    std::fs::remove_dir_all(&dir).ok();
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
 /// The seeds at the top of the range generate, and the ones after the
 /// largest wrap to 0 with the same bytes as `--seed 0`: `seed..seed + count`
 /// overflowed there, and a release build wrote nothing and said nothing.
@@ -132,9 +140,7 @@ fn experiment_jobs_are_capped_at_the_runs_to_do() {
 #[cfg(unix)]
 #[test]
 fn a_file_without_end_is_refused_at_the_cap() {
-    let dir = std::env::temp_dir().join(format!("itags-cli-dev-zero-{}", std::process::id()));
-    std::fs::remove_dir_all(&dir).ok();
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = fresh_dir("itags-cli-dev-zero");
     // examples/ros-depot.json with its map's image /dev/zero.
     let depot = std::fs::read_to_string(examples().join("ros-depot.json")).unwrap();
     let problem = dir.join("problem.json");
@@ -195,9 +201,7 @@ fn a_file_without_end_is_refused_at_the_cap() {
 /// than it is refused by its length, naming the file and the flag.
 #[test]
 fn every_file_read_is_held_to_the_cap() {
-    let dir = std::env::temp_dir().join(format!("itags-cli-cap-{}", std::process::id()));
-    std::fs::remove_dir_all(&dir).ok();
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = fresh_dir("itags-cli-cap");
     let small = examples().join("small.json");
     // 5000 bytes, above the 4 KiB cap (small.json is below it).
     let big = dir.join("big.json");
@@ -394,9 +398,7 @@ fn signalled(
 #[cfg(unix)]
 #[test]
 fn sigterm_during_solve_writes_the_best_solution_and_exits_130() {
-    let dir = std::env::temp_dir().join(format!("itags-cli-sigterm-{}", std::process::id()));
-    std::fs::remove_dir_all(&dir).ok();
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = fresh_dir("itags-cli-sigterm");
     let medium = examples().join("medium.json");
     let solution = dir.join("s.json");
     // Improves for 10 minutes unless stopped; its first answer comes within
@@ -433,15 +435,14 @@ fn sigterm_during_solve_writes_the_best_solution_and_exits_130() {
 #[cfg(unix)]
 #[test]
 fn sigint_before_a_solution_writes_no_file() {
-    let dir = std::env::temp_dir().join(format!("itags-cli-sigint-{}", std::process::id()));
-    std::fs::remove_dir_all(&dir).ok();
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = fresh_dir("itags-cli-sigint");
     let problem = dir.join("big.json");
-    // Without the dive, ITAGS expands the root of 60 x 300 for many
-    // seconds before any answer.
+    // Without the dive, ITAGS needs many expansions of 150 x 500 before
+    // any answer (9.5 s in a release build; 60 x 300 took 1.9 s once the
+    // children's keys got faster, too near the signal at 1 s).
     succeed(
         itags()
-            .args(["generate", "icra2021", "--robots", "60", "--tasks", "300"])
+            .args(["generate", "icra2021", "--robots", "150", "--tasks", "500"])
             .arg("-o")
             .arg(&problem),
     );
@@ -476,9 +477,7 @@ fn sigint_before_a_solution_writes_no_file() {
 #[cfg(unix)]
 #[test]
 fn sigterm_during_another_command_exits_130() {
-    let dir = std::env::temp_dir().join(format!("itags-cli-sigterm-fifo-{}", std::process::id()));
-    std::fs::remove_dir_all(&dir).ok();
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = fresh_dir("itags-cli-sigterm-fifo");
     let fifo = dir.join("allocation.json");
     assert!(std::process::Command::new("mkfifo")
         .arg(&fifo)
@@ -551,8 +550,7 @@ fn tiny_with_robots(dir: &std::path::Path, n: usize) -> std::path::PathBuf {
 #[cfg(target_os = "linux")]
 #[test]
 fn large_teams_end_within_the_limits() {
-    let dir = std::env::temp_dir().join(format!("itags-cli-large-teams-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = fresh_dir("itags-cli-large-teams");
     for n in [10_000, 40_000] {
         let problem = tiny_with_robots(&dir, n);
         let out = dir.join(format!("tiny-{n}.solution.json"));

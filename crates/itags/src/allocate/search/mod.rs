@@ -533,30 +533,19 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
         };
         // A few children at once, on this thread: sharing them out would
         // cost more than it saves.
-        let mut keys: Vec<(f64, f64, f64)> = if candidates.len() <= CLOCK_BATCH {
+        let keys: Vec<(f64, f64, f64)> = if candidates.len() <= CLOCK_BATCH {
             (0..candidates.len()).map(key_of).collect()
         } else {
             let every: Vec<usize> = (0..candidates.len()).collect();
             batched(&every, &self.deadline, key_of)?
         };
-        let changed: Vec<f64> = keys.iter().map(|k| k.0).collect();
-        for (k, m) in keys
-            .iter_mut()
-            .zip(child_mismatches(&rows, candidates, &changed))
-        {
-            k.0 = m;
+        let (mut changed, mut floors, mut loads) = (Vec::new(), Vec::new(), Vec::new());
+        for (row, floor, own) in keys {
+            changed.push(row);
+            floors.push(floor);
+            loads.push(own);
         }
-        let mut out = (
-            Vec::with_capacity(keys.len()),
-            Vec::with_capacity(keys.len()),
-            Vec::with_capacity(keys.len()),
-        );
-        for (m, f, o) in keys {
-            out.0.push(m);
-            out.1.push(f);
-            out.2.push(o);
-        }
-        Some(out)
+        Some((child_mismatches(&rows, candidates, &changed), floors, loads))
     }
 
     /// A child into the open list, keyed by TETAQ (ITAGS) or APR (ITAGS_S);
@@ -650,7 +639,8 @@ fn child_mismatches(rows: &[f64], candidates: &[(TaskId, RobotId)], changed: &[f
         .map(|(&(t, _), &row)| {
             let t = t.index();
             if t != task {
-                (task, sums) = (t, Vec::new());
+                task = t;
+                sums.clear();
             }
             let bits = row.to_bits();
             match sums.iter().find(|(b, _)| *b == bits) {
