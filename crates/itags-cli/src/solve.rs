@@ -134,8 +134,8 @@ pub fn solve(args: &SolveArgs) -> ExitCode {
 }
 
 /// A run a signal stopped: its best solution written (status `solved`,
-/// `stats.stopped_by` "cancelled by the caller") or, without one, nothing;
-/// said on stderr; exit status 130.
+/// `stats.stopped_by` "interrupted") or, without one, nothing; said on
+/// stderr; exit status 130.
 fn interrupted(outcome: &itags::Outcome, output: Option<&std::path::Path>) -> ExitCode {
     let to = match output.filter(|p| !is_stdout(p)) {
         Some(p) => p.display().to_string(),
@@ -145,7 +145,11 @@ fn interrupted(outcome: &itags::Outcome, output: Option<&std::path::Path>) -> Ex
         say!("interrupted before a solution was found: nothing written to {to}");
         return ExitCode::from(EXIT_INTERRUPTED);
     }
-    if let Err(e) = write_output(&to_pretty_json(&outcome.solution), output) {
+    let mut solution = outcome.solution.clone();
+    solution
+        .stats
+        .insert("stopped_by".into(), "interrupted".into());
+    if let Err(e) = write_output(&to_pretty_json(&solution), output) {
         return e.exit();
     }
     say!(

@@ -423,7 +423,7 @@ fn sigterm_during_solve_writes_the_best_solution_and_exits_130() {
     let file: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&solution).unwrap()).unwrap();
     assert_eq!(file["status"], "solved");
-    assert_eq!(file["stats"]["stopped_by"], "cancelled by the caller");
+    assert_eq!(file["stats"]["stopped_by"], "interrupted");
     common::assert_verified(&medium, &solution);
     // Nothing else is left in the folder (no temporary file).
     assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 1);

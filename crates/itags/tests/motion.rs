@@ -47,6 +47,45 @@ fn around_one_square_point_robot_exact() {
     assert_eq!((path[0], path[3]), (p(2.0, 5.0), p(8.0, 5.0)));
 }
 
+/// Building the visibility graph (quadratic in the corners) stops when told
+/// to, asking once per corner, and leaves nothing half built: the planner
+/// then answers as one that never stopped.
+#[test]
+fn preparing_the_visibility_graph_stops_when_told() {
+    let space = || {
+        FreeSpace::new(
+            bounds(10.0, 10.0),
+            vec![rect(4.0, 4.0, 6.0, 6.0), rect(1.0, 7.0, 2.0, 9.0)],
+            vec![],
+            0.0,
+        )
+    };
+    let (from, to) = (p(2.0, 5.0), p(8.0, 5.0));
+    let fresh = visibility(space()).plan(from, to).unwrap();
+    let corners = space().corners().len();
+    assert_eq!(corners, 8);
+    for stop_after in [0, 1, corners - 1] {
+        let v = visibility(space());
+        let asked = std::cell::Cell::new(0);
+        let stop = || {
+            asked.set(asked.get() + 1);
+            asked.get() > stop_after
+        };
+        assert!(!v.prepare(&stop), "stopped after {stop_after}");
+        assert_eq!(asked.get(), stop_after + 1);
+        assert_eq!(v.plan(from, to).unwrap(), fresh);
+    }
+    let v = visibility(space());
+    let asked = std::cell::Cell::new(0);
+    assert!(v.prepare(&|| {
+        asked.set(asked.get() + 1);
+        false
+    }));
+    assert_eq!(asked.get(), corners);
+    assert!(v.prepare(&|| true), "built once, not again");
+    assert_eq!(v.plan(from, to).unwrap(), fresh);
+}
+
 #[test]
 fn a_point_in_line_with_a_grown_side_is_reached_along_it() {
     // Square [4, 6]^2, radius 1: the grown square's top is y = 7 and its

@@ -110,6 +110,9 @@ pub(super) fn prepare(
     planner: PlannerKind,
     deadline: &Deadline,
 ) -> Result<(Reach, Load), Unreached> {
+    if !motion.prepare(&|| deadline.passed()) {
+        return Err(Unreached::Stopped);
+    }
     let reach = reachability(problem, motion, planner, deadline)?;
     let essential = reach
         .essential(problem, deadline)

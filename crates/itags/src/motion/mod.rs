@@ -97,6 +97,15 @@ pub trait SpacePlanner: Send + Sync {
     /// A collision-free polyline from `from` to `to` (a single point when
     /// they are equal).
     fn plan(&self, from: Point, to: Point) -> Result<Vec<Point>, MotionError>;
+
+    /// Builds now what the planner would build on its first query (a
+    /// visibility graph grows with the square of the map's corners), giving
+    /// up with false as soon as `stop` says so; a later query then builds
+    /// it. The default builds nothing.
+    fn prepare(&self, stop: &dyn Fn() -> bool) -> bool {
+        let _ = stop;
+        true
+    }
 }
 
 /// The planner `kind` names, for one free space; `seed` seeds sampling
@@ -309,6 +318,17 @@ impl Motion {
             hits: AtomicU64::new(0),
             planning_nanos: AtomicU64::new(0),
         }
+    }
+
+    /// Builds every free space's planner structures (see
+    /// [`SpacePlanner::prepare`]), counted as planning time; false when
+    /// `stop` ended it first.
+    pub fn prepare(&self, stop: &dyn Fn() -> bool) -> bool {
+        let t = Instant::now();
+        let done = self.spaces.iter().all(|entry| entry.planner.prepare(stop));
+        self.planning_nanos
+            .fetch_add(t.elapsed().as_nanos() as u64, Ordering::Relaxed);
+        done
     }
 
     /// The free space a species moves in.

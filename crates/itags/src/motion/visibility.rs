@@ -10,6 +10,9 @@
 //! the mitre offsets of the grown obstacles (one node per quarter turn), so
 //! the path is exact for the polygonal growth and at most about 0.43 r longer
 //! per right-angle corner than the path around rounded corners.
+//!
+//! The candidate graph is built by [`SpacePlanner::prepare`] (which a run
+//! calls under its deadline) or else on the first query.
 
 use std::sync::{Arc, OnceLock};
 
@@ -34,8 +37,7 @@ fn angle(from: Point, to: Point) -> f64 {
 }
 
 impl Visibility {
-    /// The visibility planner for one free space. The candidate graph is
-    /// built on the first query (or by [`Visibility::prepare`]).
+    /// The visibility planner for one free space.
     pub fn new(space: Arc<FreeSpace>) -> Visibility {
         Visibility {
             space,
@@ -43,36 +45,48 @@ impl Visibility {
         }
     }
 
-    /// Builds the candidate graph now rather than on the first query.
-    pub fn prepare(&self) {
-        self.graph();
-    }
-
-    /// Builds the tangent candidate edges (no collision checks yet): O(n^2)
-    /// angle tests over the n corners.
-    fn graph(&self) -> &LazyGraph {
-        self.graph.get_or_init(|| {
-            let corners = self.space.corners();
-            let mut pairs = Vec::new();
-            for i in 0..corners.len() {
-                for j in i + 1..corners.len() {
-                    let (a, b) = (corners[i], corners[j]);
-                    let (theta, d) = (angle(a.at, b.at), a.at.distance(b.at));
-                    let tolerance = Corner::tolerance(d);
-                    if d > 0.0
-                        && a.tangent_within(theta, tolerance)
-                        && b.tangent_within(theta, tolerance)
-                    {
-                        pairs.push((i, j, d));
-                    }
+    /// The tangent candidate edges (no collision checks yet): O(n^2) angle
+    /// tests over the n corners; None once `stop` says so (asked once per
+    /// corner).
+    fn build(&self, stop: &dyn Fn() -> bool) -> Option<LazyGraph> {
+        let corners = self.space.corners();
+        let mut pairs = Vec::new();
+        for i in 0..corners.len() {
+            if stop() {
+                return None;
+            }
+            for j in i + 1..corners.len() {
+                let (a, b) = (corners[i], corners[j]);
+                let (theta, d) = (angle(a.at, b.at), a.at.distance(b.at));
+                let tolerance = Corner::tolerance(d);
+                if d > 0.0
+                    && a.tangent_within(theta, tolerance)
+                    && b.tangent_within(theta, tolerance)
+                {
+                    pairs.push((i, j, d));
                 }
             }
-            LazyGraph::new(corners.len(), pairs)
-        })
+        }
+        Some(LazyGraph::new(corners.len(), pairs))
+    }
+
+    fn graph(&self) -> &LazyGraph {
+        self.graph
+            .get_or_init(|| self.build(&|| false).expect("never stopped"))
     }
 }
 
 impl SpacePlanner for Visibility {
+    fn prepare(&self, stop: &dyn Fn() -> bool) -> bool {
+        if self.graph.get().is_none() {
+            match self.build(stop) {
+                Some(graph) => drop(self.graph.set(graph)),
+                None => return false,
+            }
+        }
+        true
+    }
+
     fn plan(&self, from: Point, to: Point) -> Result<Vec<Point>, MotionError> {
         if let Some(direct) = endpoints(&self.space, from, to)? {
             return Ok(direct);
