@@ -106,7 +106,7 @@ fn describe(f: &Fixture) {
     let built = t.elapsed().as_secs_f64();
     let t = Instant::now();
     let planner = Visibility::new(s.clone());
-    planner.prepare();
+    planner.prepare(&|| false);
     let prepared = t.elapsed().as_secs_f64();
     let Map::File { geometry, .. } = problem.map() else {
         unreachable!()
@@ -133,7 +133,7 @@ fn describe(f: &Fixture) {
     let mut ratios = Vec::new();
     for (k, &(a, b)) in f.pairs.iter().enumerate() {
         let fresh = Visibility::new(s.clone());
-        fresh.prepare();
+        fresh.prepare(&|| false);
         let t = Instant::now();
         let path = fresh.plan(a, b);
         cold.push(t.elapsed().as_secs_f64() * 1e3);
@@ -183,7 +183,7 @@ fn ros_map(c: &mut Criterion) {
             let problem = load(&f.problem_path);
             let motion = Motion::with_planner(&problem, 0, |space, _, _| {
                 let planner = Visibility::new(space);
-                planner.prepare();
+                planner.prepare(&|| false);
                 Box::new(planner)
             });
             black_box(motion.free_space(SpeciesId(0)).corners().len())
@@ -200,7 +200,7 @@ fn ros_map(c: &mut Criterion) {
         b.iter_batched(
             || {
                 let planner = Visibility::new(s.clone());
-                planner.prepare();
+                planner.prepare(&|| false);
                 (planner, next())
             },
             |(planner, (a, b))| black_box(planner.plan(a, b).ok()),

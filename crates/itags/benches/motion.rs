@@ -216,7 +216,7 @@ fn cold_queries(c: &mut Criterion) {
         bench.iter_batched(
             || {
                 let planner = Visibility::new(Arc::new(space(&f, 1.0)));
-                planner.prepare();
+                planner.prepare(&|| false);
                 (planner, next())
             },
             |(planner, (a, b))| black_box(planner.plan(a, b).ok()),
