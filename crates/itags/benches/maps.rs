@@ -18,7 +18,7 @@
 //! the 100 pairs, and compares path lengths with 8-connected grid paths.
 //! Run with `cargo bench -p itags --bench maps`.
 
-#[path = "../tests/common/grid.rs"]
+#[path = "../tests/it/common/grid.rs"]
 mod grid;
 
 use std::path::{Path, PathBuf};

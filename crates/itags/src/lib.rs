@@ -67,6 +67,8 @@ pub mod solution;
 pub mod solve;
 pub mod stats;
 mod stop;
+#[cfg(test)]
+mod sweep;
 
 pub use motion::{MotionError, SpacePlanner};
 pub use names::UnknownName;

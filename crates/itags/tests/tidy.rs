@@ -9,7 +9,9 @@ use std::path::{Path, PathBuf};
 /// layers only: never one above it, never one beside it in its own layer.
 /// This is the one place the order is written (ARCHITECTURE.md explains it).
 const LAYERS: &[&[&str]] = &[
-    &["geometry", "bitset", "bytes", "names", "stats", "stop"],
+    &[
+        "geometry", "bitset", "bytes", "names", "stats", "stop", "sweep",
+    ],
     &["files"],
     &["problem"],
     &["solution"],

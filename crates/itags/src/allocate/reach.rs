@@ -565,8 +565,8 @@ mod tests {
     #[test]
     fn lazy_prm_names_the_same_hopeless_tasks() {
         let never = Deadline::default();
-        let mut hopeless = 0;
-        for seed in 0..30 {
+        let (mut hopeless, n) = (0, crate::sweep::sweep(30));
+        for seed in 0..n {
             let problem = random(seed);
             let expected = all_pairs(&problem, &Motion::new(&problem, PlannerKind::LazyPrm, 3));
             let motion = Motion::new(&problem, PlannerKind::LazyPrm, 3);
@@ -582,7 +582,8 @@ mod tests {
                 Err(Unreached::Stopped) => panic!("seed {seed}: stopped without a deadline"),
             }
         }
-        assert!(hopeless > 10, "{hopeless} hopeless");
+        // Of the full 30, more than 10.
+        assert!(hopeless * 3 > n, "{hopeless} of {n} hopeless");
     }
 
     /// A raised cancel (or a deadline already past) stops the check and

@@ -37,7 +37,7 @@ pub mod solution;
 mod tabu;
 mod workload;
 
-// Public only for the integration tests (tests/schedule.rs), not API.
+// Public only for the integration tests (tests/it/schedule.rs), not API.
 #[doc(hidden)]
 pub use tabu::optimal_makespan;
 

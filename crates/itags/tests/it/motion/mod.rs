@@ -1,0 +1,4 @@
+//! The motion planners, and where the motion layer meets the verifier.
+
+mod planners;
+mod seams;

@@ -1,0 +1,4 @@
+//! The verifier.
+
+mod verify;
+mod verify_maps;
