@@ -20,7 +20,7 @@ pub fn experiment(
     progress: std::time::Duration,
     cluster: Option<Cluster>,
 ) -> ExitCode {
-    use itags::experiment::{run, Config, Prior};
+    use itags::experiment::{Config, Prior, run};
     use rayon::prelude::*;
     let mut configs = suite.configs();
     for c in extra {
@@ -113,7 +113,7 @@ pub fn experiment(
             .map(|s| s == k)
             .collect(),
     };
-    for (&(i, c), _) in all.iter().zip(&mine).filter(|(_, &m)| m) {
+    for (&(i, c), _) in all.iter().zip(&mine).filter(|&(_, &m)| m) {
         let (name, problem) = &problems[i];
         let options = itags::experiment::solve_options(problem, c, limits, seed);
         let recorded = recorded.get(&(name.as_str(), c.name.as_str())).copied();
@@ -398,7 +398,9 @@ pub fn report(
         None => {
             // Without the default (a custom experiment), its first one.
             let first = records[0].config.clone();
-            say!("{named} has no {DEFAULT_BASELINE}: comparing with {first} (choose with --baseline)");
+            say!(
+                "{named} has no {DEFAULT_BASELINE}: comparing with {first} (choose with --baseline)"
+            );
             first
         }
         Some(b) => {

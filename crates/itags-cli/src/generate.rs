@@ -2,11 +2,11 @@
 
 use std::process::ExitCode;
 
-use itags::domain::{rebase_map_file, Domain, DomainOptions, Generator, MapKind};
-use itags::problem::{to_pretty_json, Problem};
+use itags::domain::{Domain, DomainOptions, Generator, MapKind, rebase_map_file};
+use itags::problem::{Problem, to_pretty_json};
 
-use crate::common::*;
 use crate::GenerateArgs;
+use crate::common::*;
 
 pub fn generate(args: &GenerateArgs) -> ExitCode {
     let (generator, cause) = match generator(args) {

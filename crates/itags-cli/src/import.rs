@@ -3,8 +3,8 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use itags::domain::import::{grstapse, mrta, Imported};
-use itags::problem::{to_pretty_json, Problem};
+use itags::domain::import::{Imported, grstapse, mrta};
+use itags::problem::{Problem, to_pretty_json};
 
 use crate::common::*;
 

@@ -4,8 +4,8 @@ use std::process::ExitCode;
 
 use itags::geometry::Point;
 use itags::motion::path_document;
-use itags::problem::to_pretty_json;
 use itags::problem::PlannerKind;
+use itags::problem::to_pretty_json;
 
 use crate::common::*;
 

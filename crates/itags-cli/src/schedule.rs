@@ -3,8 +3,8 @@
 use std::process::ExitCode;
 
 use itags::motion::Motion;
-use itags::problem::to_pretty_json;
 use itags::problem::PlannerKind;
+use itags::problem::to_pretty_json;
 
 use crate::common::*;
 
@@ -15,7 +15,7 @@ pub fn schedule(
     seed: Option<u64>,
     output: Option<&std::path::Path>,
 ) -> ExitCode {
-    use itags::problem::{read_allocation, AllocationError};
+    use itags::problem::{AllocationError, read_allocation};
     use itags::schedule::solution::allocation_solution;
     use itags::solution::Status;
     let Some(problem) = load(file) else {

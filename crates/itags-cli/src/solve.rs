@@ -116,7 +116,12 @@ pub fn solve(args: &SolveArgs) -> ExitCode {
     } else {
         say!(
             "{:.3} s ({:.3} s scheduling, {:.3} s motion), {} nodes expanded, {} generated, {} pruned",
-            s.seconds, s.scheduling_seconds, s.motion_seconds, s.expanded, s.generated, s.pruned_motion
+            s.seconds,
+            s.scheduling_seconds,
+            s.motion_seconds,
+            s.expanded,
+            s.generated,
+            s.pruned_motion
         );
     }
     if cancel.is_cancelled() {

@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use itags::problem::{render, Problem};
+use itags::problem::{Problem, render};
 
 use crate::common::*;
 

@@ -10,17 +10,17 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
+use itags::Cancel;
 use itags::domain::{Domain, DomainOptions, Generator, MapKind};
 use itags::geometry::Point;
-use itags::problem::{read_allocation, to_pretty_json, AllocationError, PlannerKind};
+use itags::problem::{AllocationError, PlannerKind, read_allocation, to_pretty_json};
 use itags::solution::SolutionFile;
 use itags::solve::{Algorithm, Choices, Evaluate, Solver};
-use itags::Cancel;
 
 mod input;
 mod run;
 
-use input::{from_json, named, source, whole, Source};
+use input::{Source, from_json, named, source, whole};
 
 pyo3::create_exception!(
     itags,
@@ -443,7 +443,7 @@ fn render<'py>(
             return Err(PyValueError::new_err(format!(
                 "{}: name the picture .svg or .png",
                 path.display()
-            )))
+            )));
         }
     };
     std::fs::write(&path, bytes).map_err(|e| {
@@ -475,7 +475,7 @@ fn run_config<'py>(
     seed: Option<&Bound<'py, PyAny>>,
     name: Option<String>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    use itags::experiment::{run_with, Config, RunLimits};
+    use itags::experiment::{Config, RunLimits, run_with};
     let config =
         Config::parse(config).map_err(|e| PyValueError::new_err(format!("config: {e}")))?;
     let seconds = |what: &str, v: Option<f64>| {

@@ -23,7 +23,7 @@ use std::time::Duration;
 use itags::domain::mrta::Mrta;
 use itags::schedule::lower_bound;
 use itags::stats::median;
-use itags::{verify, Algorithm, Problem, SolveOptions, Solver, Status};
+use itags::{Algorithm, Problem, SolveOptions, Solver, Status, verify};
 
 struct Args {
     count: u64,
@@ -172,7 +172,11 @@ fn main() -> ExitCode {
     println!(
         "mrta, 3 robots x 8 tasks, {} precedence pairs{}, {} instances, alpha {}; exact: median {:.3} s, slowest {:.3} s",
         args.precedence,
-        if args.return_depot { ", return depot" } else { "" },
+        if args.return_depot {
+            ", return depot"
+        } else {
+            ""
+        },
         args.count,
         args.alpha,
         median(exact_seconds.clone()),

@@ -19,10 +19,10 @@ use std::time::{Duration, Instant};
 
 use itags::allocate::insertion_from_empty;
 use itags::motion::Motion;
-use itags::schedule::solution::solution_file;
 use itags::schedule::TabuParams;
+use itags::schedule::solution::solution_file;
 use itags::stats::median;
-use itags::{solve, verify, PlannerKind, Problem, SolveOptions, Status};
+use itags::{PlannerKind, Problem, SolveOptions, Status, solve, verify};
 
 struct Args {
     improve: f64,

@@ -25,11 +25,11 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
-use criterion::{black_box, criterion_group, criterion_main, BatchSize, Criterion, SamplingMode};
-use itags::domain::indoor::{indoor, write_ros_map, IndoorMap};
-use itags::geometry::{polyline_length, Point};
+use criterion::{BatchSize, Criterion, SamplingMode, black_box, criterion_group, criterion_main};
+use itags::domain::indoor::{IndoorMap, indoor, write_ros_map};
+use itags::geometry::{Point, polyline_length};
 use itags::motion::visibility::Visibility;
-use itags::motion::{free_spaces, FreeSpace, Motion, SpacePlanner};
+use itags::motion::{FreeSpace, Motion, SpacePlanner, free_spaces};
 use itags::problem::ros::{self, OccupancyGrid, UnknownCells};
 use itags::problem::{Map, Problem, SpeciesId};
 use rand::{Rng, SeedableRng};

@@ -16,16 +16,16 @@
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
-use criterion::{black_box, criterion_group, criterion_main, BatchSize, Criterion, SamplingMode};
-use itags::domain::maps::{blocking_polygons, city, free_points, map_bounds, CityMap};
-use itags::geometry::{polyline_length, Point};
+use criterion::{BatchSize, Criterion, SamplingMode, black_box, criterion_group, criterion_main};
+use itags::domain::maps::{CityMap, blocking_polygons, city, free_points, map_bounds};
+use itags::geometry::{Point, polyline_length};
 use itags::motion::lazy_prm::{LazyPrm, LazyPrmOptions};
 use itags::motion::straight::Straight;
 use itags::motion::visibility::Visibility;
 use itags::motion::{FreeSpace, Motion, PlannerKind, SpacePlanner};
 use itags::problem::file::{
-    Entries, MapObject, MapSpec, PointSpec, ProblemFile, RobotSpec, SpeciesSpec, TaskSpec,
-    PROBLEM_FORMAT,
+    Entries, MapObject, MapSpec, PROBLEM_FORMAT, PointSpec, ProblemFile, RobotSpec, SpeciesSpec,
+    TaskSpec,
 };
 use itags::problem::{PointId, Problem, SpeciesId};
 

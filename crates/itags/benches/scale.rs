@@ -27,9 +27,9 @@ use std::process::{Command, ExitCode};
 use std::time::{Duration, Instant};
 
 use itags::domain::icra2021::Icra2021;
-use itags::solve::{bytes_text, parse_bytes, Evaluate};
+use itags::solve::{Evaluate, bytes_text, parse_bytes};
 use itags::stats::median;
-use itags::{solve, verify, Problem, SolveOptions, Status};
+use itags::{Problem, SolveOptions, Status, solve, verify};
 
 /// The seed of every problem (issue 12's measurements).
 const SEED: u64 = 5;

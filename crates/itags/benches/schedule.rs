@@ -6,12 +6,12 @@
 //! memoised before timing, so this measures the scheduler, as the
 //! allocation search sees it after its first nodes.
 
-use criterion::{black_box, criterion_group, criterion_main, Criterion};
+use criterion::{Criterion, black_box, criterion_group, criterion_main};
 use itags::domain::icra2021::Icra2021;
-use itags::domain::random::{random_allocation, RandomProblem};
+use itags::domain::random::{RandomProblem, random_allocation};
 use itags::motion::{Motion, PlannerKind};
-use itags::problem::traits::trait_unmet;
 use itags::problem::Allocation;
+use itags::problem::traits::trait_unmet;
 use itags::problem::{Problem, RobotId, TaskId};
 use itags::schedule::{Scheduler, TabuParams};
 
@@ -104,13 +104,13 @@ fn schedule(c: &mut Criterion) {
 /// children the search would generate (a robot on a task that lacks a trait
 /// the robot has).
 fn search_node() -> (Problem, Allocation, Vec<(TaskId, RobotId)>) {
-    let gen = Icra2021 {
+    let params = Icra2021 {
         robots: 50..=50,
         tasks: 100..=100,
         ..Icra2021::default()
     };
     let (problem, _) =
-        Problem::from_file(&gen.generate(5), None).expect("generated problems are valid");
+        Problem::from_file(&params.generate(5), None).expect("generated problems are valid");
     let full = random_allocation(&problem, 5);
     let mut parent = Allocation::for_problem(&problem);
     for t in (0..problem.tasks().len()).filter(|t| t % 5 != 0) {

@@ -16,10 +16,10 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::{Duration, Instant};
 
-use itags::domain::emergency::Emergency;
 use itags::domain::MapKind;
+use itags::domain::emergency::Emergency;
 use itags::stats::median;
-use itags::{verify, Problem, SolveOptions, Solver, Status};
+use itags::{Problem, SolveOptions, Solver, Status, verify};
 
 struct Args {
     seeds: u64,
@@ -167,7 +167,9 @@ fn main() -> ExitCode {
         args.seeds - 1,
         args.time_limit
     );
-    println!("| map | solved | verified | found by | median makespan | median gap | worst gap | median time | slowest |");
+    println!(
+        "| map | solved | verified | found by | median makespan | median gap | worst gap | median time | slowest |"
+    );
     println!("|---|---|---|---|---|---|---|---|---|");
     let mut failed = false;
     for name in &args.maps {

@@ -6,7 +6,7 @@
 
 use std::time::Instant;
 
-use criterion::{criterion_group, criterion_main, Criterion};
+use criterion::{Criterion, criterion_group, criterion_main};
 use itags::baselines::Baseline;
 use itags::domain::random::RandomProblem;
 use itags::problem::Problem;

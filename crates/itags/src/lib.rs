@@ -74,8 +74,8 @@ pub use motion::{MotionError, SpacePlanner};
 pub use names::UnknownName;
 pub use problem::{Algorithm, Allocation, Diagnostic, PlannerKind, Problem, Report};
 pub use schedule::ScheduleError;
-pub use solution::{verify, SolutionFile, Status, Violation};
-pub use solve::{solve, ByteSizeError, Outcome, SolveOptions, Solver};
+pub use solution::{SolutionFile, Status, Violation, verify};
+pub use solve::{ByteSizeError, Outcome, SolveOptions, Solver, solve};
 pub use stop::Cancel;
 
 /// The examples of docs/library.md, run as doctests so the guide stays true.

@@ -15,14 +15,14 @@
 
 use std::time::Duration;
 
-use crate::allocate::{self, exact_with, search, search_with, SearchOptions};
+use crate::allocate::{self, SearchOptions, exact_with, search, search_with};
 pub use crate::allocate::{Evaluate, EvaluateError, Progress, SearchStats};
 use crate::baselines::{self, Baseline, BaselineOptions};
-pub use crate::bytes::{bytes_text, parse_bytes, ByteSizeError};
+pub use crate::bytes::{ByteSizeError, bytes_text, parse_bytes};
 use crate::motion::Motion;
 pub use crate::problem::{Algorithm, PlannerKind};
 use crate::problem::{Allocation, Problem};
-use crate::schedule::{lower_bound, Schedule, TabuParams};
+use crate::schedule::{Schedule, TabuParams, lower_bound};
 use crate::solution::SolutionFile;
 pub use crate::solution::Status;
 use crate::stop::Cancel;

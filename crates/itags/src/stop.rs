@@ -2,8 +2,8 @@
 //! `Deadline`, the one test every loop that cuts work short asks (the time
 //! limit or a raised flag).
 
-use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 /// A flag that stops a solve from another thread: clone it into the

@@ -58,9 +58,11 @@ fn validate_reports_every_error_and_fails() {
         .output()
         .unwrap();
     assert_eq!(out.status.code(), Some(1));
-    assert!(String::from_utf8(out.stdout)
-        .unwrap()
-        .contains("cannot read /nonexistent/x.json"));
+    assert!(
+        String::from_utf8(out.stdout)
+            .unwrap()
+            .contains("cannot read /nonexistent/x.json")
+    );
     std::fs::remove_dir_all(&dir).ok();
 }
 
@@ -267,7 +269,12 @@ fn verify_accepts_a_schedule_and_names_each_violation() {
     let out = itags().arg("verify").arg(&tiny).arg(&bad).output().unwrap();
     let stdout = String::from_utf8(out.stdout).unwrap();
     assert_eq!(out.status.code(), Some(1), "{stdout}");
-    assert!(stdout.contains("arrival: robot \"scout-1\" arrives at task \"move-crate\" at 24, after it starts at 20"), "{stdout}");
+    assert!(
+        stdout.contains(
+            "arrival: robot \"scout-1\" arrives at task \"move-crate\" at 24, after it starts at 20"
+        ),
+        "{stdout}"
+    );
     assert!(stdout.contains("makespan"), "{stdout}");
     assert!(stdout.contains("invalid: 2 violations"), "{stdout}");
     std::fs::remove_dir_all(&dir).ok();
@@ -461,12 +468,16 @@ fn a_dash_for_the_output_file_is_standard_output() {
     );
     let generated = run(&["generate", "mrta", "-o", "-"]);
     assert!(generated.status.success());
-    assert!(String::from_utf8(generated.stdout)
-        .unwrap()
-        .contains("\"name\": \"mrta-0\""));
-    assert!(!String::from_utf8(generated.stderr)
-        .unwrap()
-        .contains("wrote"));
+    assert!(
+        String::from_utf8(generated.stdout)
+            .unwrap()
+            .contains("\"name\": \"mrta-0\"")
+    );
+    assert!(
+        !String::from_utf8(generated.stderr)
+            .unwrap()
+            .contains("wrote")
+    );
     assert!(!dir.join("-").exists(), "no file named -");
     std::fs::remove_dir_all(&dir).unwrap();
 }

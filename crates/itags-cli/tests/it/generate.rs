@@ -158,7 +158,7 @@ fn generate_mrta_takes_its_own_options_and_no_others() {
 fn experiment_writes_a_line_per_run_and_resumes() {
     let dir = std::env::temp_dir().join(format!("itags-cli-experiment-{}", std::process::id()));
     let problems = dir.join("problems");
-    let gen = itags()
+    let generated = itags()
         .args([
             "generate",
             "icra2021",
@@ -173,7 +173,7 @@ fn experiment_writes_a_line_per_run_and_resumes() {
         .arg(&problems)
         .output()
         .unwrap();
-    assert!(gen.status.success());
+    assert!(generated.status.success());
     let results = dir.join("results.jsonl");
     let run = |extra: &[&str]| {
         itags()
@@ -213,9 +213,11 @@ fn experiment_writes_a_line_per_run_and_resumes() {
         keys[3],
         ("icra2021-1".to_string(), "sequential".to_string())
     );
-    assert!(lines
-        .iter()
-        .all(|l| l["status"] == "solved" && l["makespan"].as_f64().unwrap() > 0.0));
+    assert!(
+        lines
+            .iter()
+            .all(|l| l["status"] == "solved" && l["makespan"].as_f64().unwrap() > 0.0)
+    );
     // Again with one more configuration: only its two runs are added.
     let out = run(&["--config", "itags:0.25"]);
     assert!(
@@ -326,8 +328,10 @@ fn experiment_writes_a_line_per_run_and_resumes() {
     std::fs::write(&results, format!("{{\"torn\n{text}")).unwrap();
     let out = itags().arg("report").arg(&results).output().unwrap();
     assert!(out.status.success());
-    assert!(String::from_utf8_lossy(&out.stderr)
-        .contains("results.jsonl:1: warning: not a result record"));
+    assert!(
+        String::from_utf8_lossy(&out.stderr)
+            .contains("results.jsonl:1: warning: not a result record")
+    );
     assert_eq!(String::from_utf8(out.stdout).unwrap(), text_before_damage);
     // An empty problem folder is an error.
     let empty = dir.join("empty");
@@ -434,7 +438,7 @@ fn baselines_solve_verify_and_report_what_they_could_not_complete() {
 fn generate_emergency_and_the_baselines_suite_end_to_end() {
     let dir = std::env::temp_dir().join(format!("itags-cli-emergency-{}", std::process::id()));
     let problems = dir.join("problems");
-    let gen = |out: &std::path::Path| {
+    let generated = |out: &std::path::Path| {
         itags()
             .args([
                 "generate",
@@ -453,8 +457,8 @@ fn generate_emergency_and_the_baselines_suite_end_to_end() {
             .output()
             .unwrap()
     };
-    assert!(gen(&problems).status.success());
-    assert!(gen(&dir.join("again")).status.success());
+    assert!(generated(&problems).status.success());
+    assert!(generated(&dir.join("again")).status.success());
     for name in ["emergency-7.json", "emergency-8.json"] {
         let a = std::fs::read(problems.join(name)).unwrap();
         assert_eq!(a, std::fs::read(dir.join("again").join(name)).unwrap());

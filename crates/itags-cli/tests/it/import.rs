@@ -24,10 +24,12 @@ fn import_mrta_writes_a_problem_that_solves_to_the_published_optimum() {
         serde_json::from_str(&std::fs::read_to_string(&problem).unwrap()).unwrap();
     assert_eq!(file["name"], "problem_instance_1p_000001");
     // The pair [1, 7] of task rows.
-    assert!(file["precedence"]
-        .as_array()
-        .unwrap()
-        .contains(&serde_json::json!(["task-1", "task-7"])));
+    assert!(
+        file["precedence"]
+            .as_array()
+            .unwrap()
+            .contains(&serde_json::json!(["task-1", "task-7"]))
+    );
     let solution = dir.join("bench.solution.json");
     let out = itags()
         .arg("solve")

@@ -192,8 +192,10 @@ fn a_file_without_end_is_refused_at_the_cap() {
     // The default cap, 1 GiB, holds too.
     let out = itags().args(["validate", "/dev/zero"]).output().unwrap();
     assert_eq!(out.status.code(), Some(1));
-    assert!(String::from_utf8_lossy(&out.stdout)
-        .contains("more than the 1.0 GiB (1073741824 bytes) allowed"));
+    assert!(
+        String::from_utf8_lossy(&out.stdout)
+            .contains("more than the 1.0 GiB (1073741824 bytes) allowed")
+    );
     std::fs::remove_dir_all(&dir).ok();
 }
 
@@ -479,11 +481,13 @@ fn sigint_before_a_solution_writes_no_file() {
 fn sigterm_during_another_command_exits_130() {
     let dir = fresh_dir("itags-cli-sigterm-fifo");
     let fifo = dir.join("allocation.json");
-    assert!(std::process::Command::new("mkfifo")
-        .arg(&fifo)
-        .status()
-        .unwrap()
-        .success());
+    assert!(
+        std::process::Command::new("mkfifo")
+            .arg(&fifo)
+            .status()
+            .unwrap()
+            .success()
+    );
     let solution = dir.join("s.json");
     let child = itags()
         .arg("schedule")

@@ -26,14 +26,14 @@ use std::time::Instant;
 
 use super::search::{self, Run};
 use super::{
-    time_limit_reached, ExactStats, FoundBy, Progress, SearchOptions, SearchOutcome, SearchStats,
+    ExactStats, FoundBy, Progress, SearchOptions, SearchOutcome, SearchStats, time_limit_reached,
 };
 use crate::motion::Motion;
 use crate::problem::traits::unmet;
 use crate::problem::{Algorithm, Allocation, PlannerKind, Problem, RobotId, TaskId};
 use crate::schedule::{Schedule, Scheduler};
 use crate::solution::Status;
-use crate::stop::{Deadline, CANCELLED};
+use crate::stop::{CANCELLED, Deadline};
 
 /// Coalitions are robot bit masks, enumerated exhaustively per task.
 const MAX_ROBOTS: usize = 20;
@@ -422,15 +422,13 @@ pub(super) fn run(
         };
         stats.lower_bound = stats.lower_bound.max(proven);
     }
-    let limit = || {
-        match options.node_limit {
+    let limit = || match options.node_limit {
         _ if deadline.cancelled() => CANCELLED.to_string(),
         Some(n) if budget.is_some_and(|b| bb.nodes >= b) => format!(
             "node limit of {n} nodes reached ({} expanded by ITAGS, {} searched by the branch and bound)",
             first.stats.expanded, bb.nodes
         ),
         _ => time_limit_reached(options.time_limit.unwrap_or_default()),
-    }
     };
     let ending = match (found, finished) {
         (Some(f), true) => (Status::Solved, None, Some(f)),

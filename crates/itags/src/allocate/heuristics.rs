@@ -30,11 +30,7 @@ pub fn apr(problem: &Problem, alloc: &Allocation) -> f64 {
 
 /// APR from a trait mismatch and ||Y*||_1,1 (0 when nothing is required).
 pub fn apr_of(mismatch: f64, total: f64) -> f64 {
-    if total > 0.0 {
-        mismatch / total
-    } else {
-        0.0
-    }
+    if total > 0.0 { mismatch / total } else { 0.0 }
 }
 
 /// Normalised Schedule Quality: (C - C_best) / (C_worst - C_best), clamped

@@ -28,7 +28,7 @@ use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64Mcg;
 use rayon::prelude::*;
 
-use super::insert::{Builder, Pick, BLINK, CHEAPEST};
+use super::insert::{BLINK, Builder, CHEAPEST, Pick};
 use crate::problem::traits::task_mismatch;
 use crate::problem::{Allocation, Problem, RobotId, TaskId};
 use crate::schedule::{Schedule, Scheduler};

@@ -102,7 +102,7 @@ mod tests {
     use crate::domain::random::RandomProblem;
     use crate::motion::Motion;
     use crate::problem::PlannerKind;
-    use crate::solve::{solve, SolveOptions, Status};
+    use crate::solve::{SolveOptions, Status, solve};
 
     /// The floor never passes the makespan of a completion: on random
     /// problems, every allocation one member short of a solution has a

@@ -14,7 +14,7 @@ use std::collections::{HashMap, VecDeque};
 use super::load::Load;
 use crate::geometry::num;
 use crate::motion::Motion;
-use crate::problem::traits::{brought, unmet, TRAIT_TOLERANCE};
+use crate::problem::traits::{TRAIT_TOLERANCE, brought, unmet};
 use crate::problem::{PlannerKind, PointId, Problem, RobotId, SpeciesId};
 use crate::stop::Deadline;
 

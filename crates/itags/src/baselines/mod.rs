@@ -113,10 +113,10 @@ use std::time::{Duration, Instant};
 
 use crate::motion::Motion;
 use crate::problem::{Algorithm, Allocation, PlannerKind, PointId, Problem, RobotId, TaskId};
-use crate::schedule::solution::unsolved_file;
 use crate::schedule::Schedule;
+use crate::schedule::solution::unsolved_file;
 use crate::solution::{SolutionFile, Status};
-use crate::stop::{Cancel, Deadline, CANCELLED};
+use crate::stop::{CANCELLED, Cancel, Deadline};
 
 use serde::Serialize;
 

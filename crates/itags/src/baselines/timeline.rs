@@ -4,7 +4,7 @@
 
 use std::collections::BTreeMap;
 
-use super::preprocess::{before, steps_for, Graph};
+use super::preprocess::{Graph, before, steps_for};
 use super::{TaskTrace, Trace, Trip};
 use crate::motion::Motion;
 use crate::problem::{Allocation, PointId, RobotId, TaskId};

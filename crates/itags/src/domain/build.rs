@@ -8,7 +8,7 @@ use rand_pcg::Pcg64Mcg;
 
 use super::sites::Layout;
 use crate::problem::file::{
-    Entries, PointSpec, ProblemFile, RobotSpec, SpeciesSpec, TaskSpec, PROBLEM_FORMAT,
+    Entries, PROBLEM_FORMAT, PointSpec, ProblemFile, RobotSpec, SpeciesSpec, TaskSpec,
 };
 
 /// The robot and task counts, drawn from their ranges (robots first).

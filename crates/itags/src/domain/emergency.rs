@@ -64,9 +64,9 @@ use std::ops::RangeInclusive;
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64Mcg;
 
-use super::build::{draw_units, problem_file, sizes, species, task, team, uniform, Parts};
+use super::build::{Parts, draw_units, problem_file, sizes, species, task, team, uniform};
 use super::map_kind::MapKind;
-use super::sites::{layout, Layout, SiteKind};
+use super::sites::{Layout, SiteKind, layout};
 use crate::problem::file::{ProblemFile, RobotSpec, SpeciesSpec, TaskSpec};
 
 /// Sizes of a generated problem and its map.

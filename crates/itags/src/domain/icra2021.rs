@@ -33,9 +33,9 @@ use std::ops::RangeInclusive;
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64Mcg;
 
-use super::build::{draw_units, problem_file, sizes, species, task, team, uniform, Parts};
+use super::build::{Parts, draw_units, problem_file, sizes, species, task, team, uniform};
 pub use super::map_kind::{MapKind, RobocupMapFile};
-use super::sites::{layout, Layout, SiteKind};
+use super::sites::{Layout, SiteKind, layout};
 use crate::problem::file::{ProblemFile, SpeciesSpec, TaskSpec};
 
 /// The fewest robots with which every problem can be solved: the largest

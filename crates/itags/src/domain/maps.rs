@@ -26,8 +26,8 @@ use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64Mcg;
 
 use crate::geometry::{
-    check_ring, ring_boundary_distance, ring_contains, ring_contains_or_touches, ring_edges,
-    segment_segment_distance, Point, Rect,
+    Point, Rect, check_ring, ring_boundary_distance, ring_contains, ring_contains_or_touches,
+    ring_edges, segment_segment_distance,
 };
 use crate::problem::file::{BoundsSpec, MapObject, ObstacleSpec};
 
@@ -557,19 +557,11 @@ pub(super) fn round(v: f64) -> f64 {
 /// Rounds up to 1/100 (never below `v`).
 fn round_up(v: f64) -> f64 {
     let r = (v * 100.0).ceil() / 100.0;
-    if r < v {
-        r + 0.01
-    } else {
-        r
-    }
+    if r < v { r + 0.01 } else { r }
 }
 
 /// Rounds down to 1/100 (never above `v`).
 fn round_down(v: f64) -> f64 {
     let r = (v * 100.0).floor() / 100.0;
-    if r > v {
-        r - 0.01
-    } else {
-        r
-    }
+    if r > v { r - 0.01 } else { r }
 }

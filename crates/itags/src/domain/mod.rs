@@ -20,13 +20,13 @@ pub mod mrta;
 pub mod random;
 mod sites;
 
-pub use map_kind::{rebase_map_file, MapKind, MapKindError, RobocupMapFile};
+pub use map_kind::{MapKind, MapKindError, RobocupMapFile, rebase_map_file};
 
 use std::ops::RangeInclusive;
 
 use strum::{Display, EnumIter, EnumString, IntoStaticStr};
 
-use crate::names::{unknown, UnknownName};
+use crate::names::{UnknownName, unknown};
 use crate::problem::file::ProblemFile;
 
 /// The problem domains, by name.

@@ -45,7 +45,7 @@ use rand_pcg::Pcg64Mcg;
 use super::build::{sizes, species};
 use crate::geometry::Point;
 use crate::problem::file::{
-    Entries, MapSpec, PointSpec, ProblemFile, RobotSpec, SpeciesSpec, TaskSpec, PROBLEM_FORMAT,
+    Entries, MapSpec, PROBLEM_FORMAT, PointSpec, ProblemFile, RobotSpec, SpeciesSpec, TaskSpec,
 };
 
 /// The sizes and options of a generated benchmark problem.

@@ -19,8 +19,8 @@ use rand_pcg::Pcg64Mcg;
 
 use crate::geometry::Point;
 use crate::problem::file::{
-    BoundsSpec, Entries, MapObject, MapSpec, ObstacleSpec, PointSpec, ProblemFile, RobotSpec,
-    SpeciesSpec, TaskSpec, PROBLEM_FORMAT,
+    BoundsSpec, Entries, MapObject, MapSpec, ObstacleSpec, PROBLEM_FORMAT, PointSpec, ProblemFile,
+    RobotSpec, SpeciesSpec, TaskSpec,
 };
 
 /// Sizes and densities of a random problem.

@@ -12,9 +12,9 @@ use rand_pcg::Pcg64Mcg;
 
 use super::map_kind::{MapKind, RobocupMapFile};
 use super::maps::{
-    blocks, city, free_points, map_bounds, round, sample_points, within, BlocksMap, CityMap,
+    BlocksMap, CityMap, blocks, city, free_points, map_bounds, round, sample_points, within,
 };
-use crate::geometry::{ring_boundary_distance, ring_contains, Point, Rect};
+use crate::geometry::{Point, Rect, ring_boundary_distance, ring_contains};
 use crate::problem::file::{MapObject, MapSpec};
 use crate::problem::robocup::RobocupMap;
 use crate::problem::{MapFileFormat, SpaceId};

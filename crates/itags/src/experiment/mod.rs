@@ -13,7 +13,7 @@ use std::time::Duration;
 
 use strum::{Display, EnumIter, EnumString, IntoStaticStr};
 
-use crate::names::{unknown, UnknownName};
+use crate::names::{UnknownName, unknown};
 use crate::problem::Problem;
 use crate::solve::{Algorithm, SolveOptions, Solver};
 
@@ -22,8 +22,8 @@ mod report;
 mod shard;
 mod slurm;
 
-pub use record::{merge, prior, read_results, Damaged, Prior, Record, Results, RunOptions};
-pub use report::{figures, report, Figure};
+pub use record::{Damaged, Prior, Record, Results, RunOptions, merge, prior, read_results};
+pub use report::{Figure, figures, report};
 pub use shard::{parse_shard, shards};
 pub use slurm::SlurmPlan;
 

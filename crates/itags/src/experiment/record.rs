@@ -297,7 +297,7 @@ pub fn merge(files: &[(&str, &str)]) -> Result<Results, String> {
 #[cfg(test)]
 pub(crate) mod tests {
     use super::*;
-    use crate::experiment::{solve_options, Config, RunLimits};
+    use crate::experiment::{Config, RunLimits, solve_options};
     use crate::problem::Problem;
     use std::time::Duration;
 

@@ -215,7 +215,7 @@ pub struct Figure {
 /// assert_eq!(names[..3], ["solved", "tasks-completed", "makespan"]);
 /// ```
 pub fn figures(records: &[Record], baseline: &str) -> Vec<Figure> {
-    use crate::render::chart::{bar_chart, box_plot, log_box_plot, Series};
+    use crate::render::chart::{Series, bar_chart, box_plot, log_box_plot};
     let configs = configs_of(records);
     let series = |f: &dyn Fn(&str) -> Vec<f64>| -> Vec<Series> {
         configs

@@ -13,12 +13,12 @@
 
 use std::collections::BTreeMap;
 
-use rstar::{PointDistance, RTree, RTreeObject, SelectionFunction, AABB};
+use rstar::{AABB, PointDistance, RTree, RTreeObject, SelectionFunction};
 
 use crate::geometry::{
-    lerp, orient, point_segment_distance, project_onto_segment, ring_contains,
-    ring_contains_or_touches, ring_edges, seam_probe, segment_meets_rect, segment_segment_distance,
-    segments_cross, Point, Rect, LENGTH_EPS,
+    LENGTH_EPS, Point, Rect, lerp, orient, point_segment_distance, project_onto_segment,
+    ring_contains, ring_contains_or_touches, ring_edges, seam_probe, segment_meets_rect,
+    segment_segment_distance, segments_cross,
 };
 
 /// How far (map units) a clearance may fall short of the radius and still
@@ -194,7 +194,7 @@ impl Corner {
     /// point turns around the blocked space at the corner (or goes straight
     /// on), the only way a shortest path bends there. Assumes both legs are
     /// tangent.
-    pub fn wraps_from(&self, before: Point) -> impl Fn(Point) -> bool {
+    pub fn wraps_from(&self, before: Point) -> impl Fn(Point) -> bool + use<> {
         let blocked = self.sector_start
             + self.sector_width
             + (std::f64::consts::TAU - self.sector_width) / 2.0;

@@ -19,13 +19,13 @@ use std::sync::{Arc, Mutex, OnceLock};
 
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64Mcg;
-use rstar::primitives::GeomWithData;
 use rstar::RTree;
+use rstar::primitives::GeomWithData;
 
 use super::astar::lazy_astar;
 use super::freespace::FreeSpace;
 use super::roadmap::LazyGraph;
-use super::{endpoints, MotionError, SpacePlanner};
+use super::{MotionError, SpacePlanner, endpoints};
 use crate::geometry::{Point, Rect};
 
 /// Sizes of the roadmap.

@@ -28,15 +28,15 @@ mod roadmap;
 pub mod straight;
 pub mod visibility;
 
-use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Arc;
+use std::sync::atomic::{AtomicU64, Ordering};
 
 use memo::Memo;
 use std::time::Instant;
 
 pub use freespace::{Corner, FreeSpace, NotFree, PLANNER_CLEARANCE_SLACK};
 
-use crate::geometry::{polyline_length, Point, Rect};
+use crate::geometry::{Point, Rect, polyline_length};
 pub use crate::problem::PlannerKind;
 use crate::problem::{Map, PointId, Problem, SpeciesId};
 
@@ -69,7 +69,9 @@ pub enum MotionError {
     },
     /// A sampling planner gave up: the goal may be unreachable, or the way
     /// too narrow for the samples.
-    #[error("no path found in a roadmap of {nodes} nodes (the goal may be unreachable, or the way too narrow for sampling; the visibility planner is exact)")]
+    #[error(
+        "no path found in a roadmap of {nodes} nodes (the goal may be unreachable, or the way too narrow for sampling; the visibility planner is exact)"
+    )]
     NotFound {
         /// Samples in the largest roadmap searched.
         nodes: usize,

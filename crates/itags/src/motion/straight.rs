@@ -4,7 +4,7 @@
 use std::sync::Arc;
 
 use super::freespace::FreeSpace;
-use super::{endpoints, MotionError, SpacePlanner};
+use super::{MotionError, SpacePlanner, endpoints};
 use crate::geometry::Point;
 
 /// The straight planner ([`PlannerKind::Straight`](crate::problem::PlannerKind::Straight)):

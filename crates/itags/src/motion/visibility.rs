@@ -19,7 +19,7 @@ use std::sync::{Arc, OnceLock};
 use super::astar::lazy_astar;
 use super::freespace::{Corner, FreeSpace};
 use super::roadmap::LazyGraph;
-use super::{endpoints, MotionError, SpacePlanner};
+use super::{MotionError, SpacePlanner, endpoints};
 use crate::geometry::Point;
 
 /// The visibility planner ([`PlannerKind::Visibility`](crate::problem::PlannerKind::Visibility)),

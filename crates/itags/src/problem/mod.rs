@@ -39,15 +39,15 @@ mod write;
 
 use std::path::{Path, PathBuf};
 
-pub use allocation::{read_allocation, Allocation, AllocationError};
-pub use diagnostic::{render, Diagnostic, JsonPath, Location, Report, Segment, Severity};
-pub use file::{ProblemFile, PROBLEM_FORMAT};
+pub use allocation::{Allocation, AllocationError, read_allocation};
+pub use diagnostic::{Diagnostic, JsonPath, Location, Report, Segment, Severity, render};
+pub use file::{PROBLEM_FORMAT, ProblemFile};
 pub use json::to_pretty_json;
 pub use network::TaskNetwork;
 pub use solver::{Algorithm, PlannerKind, SolverDefaults};
 pub use traits::TRAIT_TOLERANCE;
 
-use crate::geometry::{disc_hits_ring, ring_contains, Point, Rect};
+use crate::geometry::{Point, Rect, disc_hits_ring, ring_contains};
 
 macro_rules! id_type {
     ($(#[$doc:meta])* $name:ident) => {

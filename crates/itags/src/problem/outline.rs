@@ -26,7 +26,7 @@
 
 use std::collections::VecDeque;
 
-use rstar::{RTree, RTreeObject, AABB};
+use rstar::{AABB, RTree, RTreeObject};
 
 /// A point in half cells.
 pub(super) type HalfPoint = (i64, i64);

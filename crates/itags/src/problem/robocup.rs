@@ -19,8 +19,8 @@ use std::path::{Path, PathBuf};
 use roxmltree::{Document, Node};
 
 use crate::geometry::{
-    check_ring, ring_boundary_distance, ring_contains, ring_edges, signed_area, Point, Rect,
-    RingDefect, LENGTH_EPS,
+    LENGTH_EPS, Point, Rect, RingDefect, check_ring, ring_boundary_distance, ring_contains,
+    ring_edges, signed_area,
 };
 
 /// The file label errors carry for the map text given to [`parse`].
@@ -214,7 +214,7 @@ pub fn load(path: &Path, scale: f64) -> Result<RobocupMap, RobocupError> {
             return Err(RobocupError::Io {
                 path: scenario_path,
                 source,
-            })
+            });
         }
     };
     parse(&gml, scenario.as_deref(), scale).map_err(|e| e.relabel(path, &scenario_path))
@@ -503,7 +503,7 @@ fn read_face<'a>(
                 return Err(src.error(
                     de,
                     format!("{owner}: edge {r} has orientation {o:?}, expected \"+\" or \"-\""),
-                ))
+                ));
             }
         };
         if let Some(&(prev, _, _, end)) = walk.last() {
@@ -622,7 +622,7 @@ fn read_places(src: &Source, map: &Parsed) -> Result<Vec<(String, Point)>, Roboc
                     format!(
                         "{entity}: unknown location {location} (no road or building has that id)"
                     ),
-                ))
+                ));
             }
             Some(&(Kind::Road, i)) => road_point(&map.roads[i].area.polygon),
             Some(&(Kind::Building, i)) => {
@@ -691,11 +691,7 @@ fn road_point(ring: &[Point]) -> Point {
 /// vertex coordinates.
 fn chord_midpoints(ring: &[Point], transpose: bool, through: Point, out: &mut Vec<Point>) {
     let flip = |p: Point| {
-        if transpose {
-            Point::new(p.y, p.x)
-        } else {
-            p
-        }
+        if transpose { Point::new(p.y, p.x) } else { p }
     };
     let pts: Vec<Point> = ring.iter().map(|&p| flip(p)).collect();
     let mut ys: Vec<f64> = pts.iter().map(|p| p.y).collect();

@@ -4,7 +4,7 @@
 
 use strum::{Display, EnumIter, EnumString, IntoStaticStr};
 
-use crate::names::{serde_by_name, unknown, UnknownName};
+use crate::names::{UnknownName, serde_by_name, unknown};
 
 /// Which algorithm solves a problem.
 ///

@@ -161,7 +161,7 @@ pub fn shortfalls(problem: &Problem, alloc: &Allocation) -> Vec<Shortfall> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::domain::random::{random_allocation, RandomProblem};
+    use crate::domain::random::{RandomProblem, random_allocation};
 
     #[test]
     fn task_mismatch_is_the_sum_of_each_traits_shortfall_bit_for_bit() {

@@ -2,8 +2,8 @@
 //! the inverse of validation.
 
 use super::file::{
-    BoundsSpec, Entries, MapObject, MapSpec, ObstacleSpec, PointSpec, ProblemFile, RegionSpec,
-    RobotSpec, SolverSpec, SpeciesSpec, TaskSpec, PROBLEM_FORMAT,
+    BoundsSpec, Entries, MapObject, MapSpec, ObstacleSpec, PROBLEM_FORMAT, PointSpec, ProblemFile,
+    RegionSpec, RobotSpec, SolverSpec, SpeciesSpec, TaskSpec,
 };
 use super::{Map, MapFileFormat, MapSource, Problem, Site, SpaceId, TaskId};
 
@@ -13,7 +13,7 @@ pub(super) fn to_file(p: &Problem) -> ProblemFile {
         Entries(
             row.iter()
                 .enumerate()
-                .filter(|(_, &v)| v != 0.0)
+                .filter(|&(_, &v)| v != 0.0)
                 .map(|(u, &v)| (p.traits[u].clone(), v))
                 .collect(),
         )

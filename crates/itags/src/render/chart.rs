@@ -68,11 +68,7 @@ impl Axis {
         let floor = match lo {
             lo if lo.is_finite() => {
                 let power = 10f64.powi(lo.log10().floor() as i32);
-                if power < lo {
-                    power
-                } else {
-                    power / 10.0
-                }
+                if power < lo { power } else { power / 10.0 }
             }
             _ => 1.0,
         };

@@ -193,11 +193,7 @@ fn contains(r: &Rect, p: Point) -> bool {
 pub fn overlap(a: &Rect, b: &Rect) -> f64 {
     let w = a.max.x.min(b.max.x) - a.min.x.max(b.min.x);
     let h = a.max.y.min(b.max.y) - a.min.y.max(b.min.y);
-    if w > 0.0 && h > 0.0 {
-        w * h
-    } else {
-        0.0
-    }
+    if w > 0.0 && h > 0.0 { w * h } else { 0.0 }
 }
 
 #[cfg(test)]

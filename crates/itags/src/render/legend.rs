@@ -5,7 +5,7 @@
 
 use std::fmt::Write;
 
-use super::names::{shown_places, PLACE_INK, TASK_INK};
+use super::names::{PLACE_INK, TASK_INK, shown_places};
 use super::shapes::{robot_marker, task_marker};
 use super::text::{escape, width};
 use crate::problem::Problem;

@@ -28,7 +28,7 @@ mod text;
 mod ticks;
 pub use palette::PALETTE;
 #[cfg(feature = "png")]
-pub use png::{png, Png, PngError, Rasteriser, MAX_PIXELS};
+pub use png::{MAX_PIXELS, Png, PngError, Rasteriser, png};
 
 use crate::geometry::{Point, Rect};
 use crate::problem::{Map, PolygonMap, Problem};

@@ -6,12 +6,12 @@
 use std::collections::BTreeMap;
 use std::fmt::Write;
 
-use super::labels::{place, Label};
+use super::Frame;
+use super::labels::{Label, place};
 use super::palette::{colour, repeats};
 use super::shapes::robot_marker;
-use super::text::{escape, width, ASCENT, DESCENT};
-use super::Frame;
-use crate::geometry::{lerp, polyline_length, Point, Rect};
+use super::text::{ASCENT, DESCENT, escape, width};
+use crate::geometry::{Point, Rect, lerp, polyline_length};
 use crate::problem::Problem;
 use crate::solution::SolutionFile;
 
@@ -73,11 +73,7 @@ impl Block {
     }
 
     fn swatch_width(&self) -> f64 {
-        if self.swatches {
-            SWATCH
-        } else {
-            0.0
-        }
+        if self.swatches { SWATCH } else { 0.0 }
     }
 
     fn column_width(&self, column: &[Line]) -> f64 {

@@ -127,7 +127,9 @@ pub enum PngError {
     #[error("cannot make a {0} x {1} picture")]
     Size(u32, u32),
     /// The picture would have more than [`MAX_PIXELS`] pixels.
-    #[error("a {width} x {height} picture (scale {scale}) is more than {MAX_PIXELS} pixels; lower --scale, or draw an SVG")]
+    #[error(
+        "a {width} x {height} picture (scale {scale}) is more than {MAX_PIXELS} pixels; lower --scale, or draw an SVG"
+    )]
     TooLarge {
         /// Pixels across.
         width: u64,
@@ -193,11 +195,13 @@ mod tests {
     #[test]
     fn bad_input_is_an_error() {
         assert!(matches!(png("<svg", 1.0), Err(PngError::Svg(_))));
-        assert!(png(
-            "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"4\" height=\"4\"/>",
-            0.0
-        )
-        .is_err());
+        assert!(
+            png(
+                "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"4\" height=\"4\"/>",
+                0.0
+            )
+            .is_err()
+        );
         // 840 x 640 units at scale 100: 84000 x 64000 pixels, refused
         // before anything is allocated.
         let big = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"840\" height=\"640\"/>";

@@ -1,9 +1,9 @@
 //! A lower bound on the makespan of every solution of a problem, whatever
 //! the allocation, the order and the planner: the gap every answer reports.
 
-use super::instance::View;
-use super::workload::{workload_bound, Effort};
 use super::Prepared;
+use super::instance::View;
+use super::workload::{Effort, workload_bound};
 use crate::problem::traits::{trait_unmet, unmet};
 use crate::problem::{PointId, Problem, RobotId, TaskId};
 

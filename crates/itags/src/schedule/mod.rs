@@ -245,7 +245,7 @@ impl<'a> Scheduler<'a> {
 /// path never needs more than the straight line plus walks around what it
 /// meets. Used only to normalise NSQ.
 pub fn longest_path_bound(p: &Problem) -> f64 {
-    use crate::geometry::{ring_edges, Rect};
+    use crate::geometry::{Rect, ring_edges};
     let perimeter =
         |ring: &[crate::geometry::Point]| ring_edges(ring).map(|(a, b)| a.distance(b)).sum::<f64>();
     let points_box = Rect::around(p.points().iter().copied());

@@ -3,8 +3,8 @@
 //! Passes write into a [`Pass`] that is reused from pass to pass, so the
 //! search over orders allocates nothing per pass.
 
-use super::instance::View;
 use super::ScheduleError;
+use super::instance::View;
 
 /// What fixed a task's start, for the critical path.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -10,7 +10,7 @@ use super::{Schedule, ScheduleError, Scheduler, TabuParams};
 use crate::motion::Motion;
 use crate::problem::traits::shortfalls;
 use crate::problem::{Allocation, PlannerKind, Problem, RobotId};
-use crate::solution::{Leg, RobotPlan, SolutionFile, Status, TaskPlan, SOLUTION_FORMAT};
+use crate::solution::{Leg, RobotPlan, SOLUTION_FORMAT, SolutionFile, Status, TaskPlan};
 
 /// The solution file of a schedule. Legs depart when the robot's previous
 /// task ends (or at 0) and arrive after the travel time; the robot then

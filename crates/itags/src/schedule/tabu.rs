@@ -5,7 +5,7 @@
 use std::cell::Cell;
 
 use super::instance::{Instance, View};
-use super::pass::{critical_disjunctions, forward, forward_within, Pass};
+use super::pass::{Pass, critical_disjunctions, forward, forward_within};
 use super::{Schedule, ScheduleError, Scheduler};
 use crate::problem::Allocation;
 use crate::problem::TaskId;

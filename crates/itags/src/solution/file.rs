@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 use strum::{Display, EnumIter, EnumString, IntoStaticStr};
 
 use crate::geometry::Point;
-use crate::names::{serde_by_name, unknown, UnknownName};
+use crate::names::{UnknownName, serde_by_name, unknown};
 
 /// The format tag this build reads and writes.
 pub const SOLUTION_FORMAT: &str = "itags-solution/1";

@@ -4,5 +4,5 @@
 mod file;
 pub mod verify;
 
-pub use file::{Leg, RobotPlan, SolutionFile, Status, TaskPlan, SOLUTION_FORMAT};
-pub use verify::{verify, Rule, Violation};
+pub use file::{Leg, RobotPlan, SOLUTION_FORMAT, SolutionFile, Status, TaskPlan};
+pub use verify::{Rule, Violation, verify};

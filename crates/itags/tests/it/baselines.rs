@@ -7,13 +7,13 @@
 use std::collections::BTreeMap;
 use std::time::Duration;
 
-use itags::baselines::{run, Baseline, BaselineOptions, BaselineRun, Trace};
+use itags::baselines::{Baseline, BaselineOptions, BaselineRun, Trace, run};
 use itags::domain::icra2021::Icra2021;
 use itags::domain::random::RandomProblem;
 use itags::motion::{Motion, PlannerKind};
 use itags::problem::{Problem, RobotId, TaskId};
-use itags::solution::verify;
 use itags::solution::Status;
+use itags::solution::verify;
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64Mcg;
 use serde_json::json;
@@ -759,7 +759,9 @@ fn figures_on_large_icra2021_problems() {
                 r.stats.tasks,
                 r.stats.tasks_allocated,
                 r.stats.steps,
-                r.solution.makespan.map_or("-".to_string(), |m| format!("{m}")),
+                r.solution
+                    .makespan
+                    .map_or("-".to_string(), |m| format!("{m}")),
                 r.stats.preprocessing_seconds,
                 r.stats.allocation_seconds,
                 r.stats.seconds,

@@ -4,7 +4,7 @@
 
 use crate::common;
 
-use itags::domain::{icra2021::Icra2021, Domain, Generator, MapKind, RobocupMapFile};
+use itags::domain::{Domain, Generator, MapKind, RobocupMapFile, icra2021::Icra2021};
 use itags::problem::Problem;
 use itags::render::PALETTE;
 use itags::solution::SolutionFile;

@@ -3,11 +3,11 @@
 
 use crate::common;
 
-use itags::domain::random::{random_allocation, RandomProblem};
+use itags::domain::random::{RandomProblem, random_allocation};
 use itags::motion::{Motion, PlannerKind};
 use itags::problem::Allocation;
 use itags::problem::{Problem, TaskId};
-use itags::schedule::{optimal_makespan, Schedule, Scheduler, TabuParams};
+use itags::schedule::{Schedule, Scheduler, TabuParams, optimal_makespan};
 use rand::seq::SliceRandom;
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64Mcg;

@@ -4,11 +4,11 @@
 use std::time::{Duration, Instant};
 
 use super::super::children::timed;
-use super::super::lns::{lns, LnsParams};
+use super::super::lns::{LnsParams, lns};
 use super::super::{FoundBy, ImproveStats, Progress};
 use super::{Next, Search};
-use crate::problem::ranges;
 use crate::problem::Allocation;
+use crate::problem::ranges;
 use crate::schedule::Schedule;
 use crate::stop::Deadline;
 

@@ -5,7 +5,7 @@ use std::time::Instant;
 
 use super::super::children::timed;
 use super::super::{FoundBy, Progress, SearchOptions};
-use super::{run, Ending, Search};
+use super::{Ending, Search, run};
 use crate::problem::traits::unmet;
 use crate::problem::{Allocation, Problem, RobotId, TaskId};
 use crate::schedule::Schedule;

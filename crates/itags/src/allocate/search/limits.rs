@@ -2,7 +2,7 @@
 //! and memory.
 
 use super::super::nodes::{NODE_BYTES, SEEN_BYTES};
-use super::super::{time_limit_reached, Progress};
+use super::super::{Progress, time_limit_reached};
 use super::Search;
 use crate::bytes::{bytes_text, resident_bytes};
 use crate::stop::CANCELLED;

@@ -7,21 +7,21 @@ use std::time::Instant;
 
 use serde::Serialize;
 
-use incumbent::{least_members, Incumbent, GREEDY_AFTER};
+use incumbent::{GREEDY_AFTER, Incumbent, least_members};
 
 mod improve;
 mod incumbent;
 mod limits;
 
 use super::children::{
-    batched, children, schedule_children, timed, Expansion, Makespan, CLOCK_BATCH,
+    CLOCK_BATCH, Expansion, Makespan, batched, children, schedule_children, timed,
 };
 use super::heuristics::{apr_of, nsq, tetaq};
 use super::load::Load;
-use super::nodes::{member_hash, Expanded, Node, Origin, Seen, NODE_BYTES, SEEN_BYTES};
-use super::reach::{prepare, Reach, Unreached, PHASE};
+use super::nodes::{Expanded, NODE_BYTES, Node, Origin, SEEN_BYTES, Seen, member_hash};
+use super::reach::{PHASE, Reach, Unreached, prepare};
 use super::{
-    time_limit_reached, Evaluate, FoundBy, Progress, SearchOptions, SearchOutcome, SearchStats,
+    Evaluate, FoundBy, Progress, SearchOptions, SearchOutcome, SearchStats, time_limit_reached,
 };
 use crate::motion::Motion;
 use crate::problem::traits::{task_mismatch, task_mismatch_with, total_required, trait_mismatch};
@@ -29,7 +29,7 @@ use crate::problem::{Algorithm, Allocation, PlannerKind, Problem, RobotId, TaskI
 use crate::schedule::solution::{solution_file, unsolved_file};
 use crate::schedule::{Schedule, Scheduler};
 use crate::solution::Status;
-use crate::stop::{Deadline, CANCELLED};
+use crate::stop::{CANCELLED, Deadline};
 
 pub(super) fn run(
     problem: &Problem,
@@ -221,8 +221,7 @@ impl<F: FnMut(&Progress)> Search<'_, F> {
                 Some(self.improve((best.alloc, best.schedule))),
             );
         }
-        let why =
-            "every allocation that meets the traits was pruned: some move a robot needs is impossible";
+        let why = "every allocation that meets the traits was pruned: some move a robot needs is impossible";
         (Status::Infeasible, Some(why.to_string()), None)
     }
 
@@ -722,7 +721,7 @@ struct StatsDoc<'s> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::domain::random::{random_allocation, RandomProblem};
+    use crate::domain::random::{RandomProblem, random_allocation};
 
     /// A child's mismatch is bit for bit the allocation's own, as the
     /// search recomputes it when the child is popped: on random problems,

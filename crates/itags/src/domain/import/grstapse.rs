@@ -38,8 +38,8 @@ use super::read::{array, get, index, non_negative, number, object, string};
 use super::{ImportError, Imported};
 use crate::geometry::Point;
 use crate::problem::file::{
-    Entries, MapObject, MapSpec, PointSpec, ProblemFile, RobotSpec, SpeciesSpec, TaskSpec,
-    PROBLEM_FORMAT,
+    Entries, MapObject, MapSpec, PROBLEM_FORMAT, PointSpec, ProblemFile, RobotSpec, SpeciesSpec,
+    TaskSpec,
 };
 use crate::problem::ros::MapConvention;
 
@@ -71,10 +71,22 @@ const IGNORED: [&str; 7] = [
 
 /// Keys that state what itags cannot import, with why.
 const REFUSED: [(&str, &str); 4] = [
-    ("mutex_constraints", "mutex constraints are not imported (grstapse's ITAGS loader does not read them); remove the key to import the problem without them"),
-    ("precedence_set_mutex_constraints", "mutex constraints are not imported; remove the key to import the problem without them"),
-    ("pddl", "a GRSTAPS problem with task planning (PDDL) cannot be imported; itags imports ITAGS problems, whose tasks are given in \"tasks\""),
-    ("task_associations", "a GRSTAPS problem with task planning cannot be imported; itags imports ITAGS problems, whose tasks are given in \"tasks\""),
+    (
+        "mutex_constraints",
+        "mutex constraints are not imported (grstapse's ITAGS loader does not read them); remove the key to import the problem without them",
+    ),
+    (
+        "precedence_set_mutex_constraints",
+        "mutex constraints are not imported; remove the key to import the problem without them",
+    ),
+    (
+        "pddl",
+        "a GRSTAPS problem with task planning (PDDL) cannot be imported; itags imports ITAGS problems, whose tasks are given in \"tasks\"",
+    ),
+    (
+        "task_associations",
+        "a GRSTAPS problem with task planning cannot be imported; itags imports ITAGS problems, whose tasks are given in \"tasks\"",
+    ),
 ];
 
 /// What the import needs besides the text: trait names and where files are.
@@ -205,7 +217,9 @@ fn summation_only(v: &Value) -> Result<(), ImportError> {
             if string(kind, &at)? != "summation" {
                 return Err(ImportError::new(
                     at,
-                    format!("is {kind}; itags adds the coalition members' traits, so only \"summation\" is imported"),
+                    format!(
+                        "is {kind}; itags adds the coalition members' traits, so only \"summation\" is imported"
+                    ),
                 ));
             }
         }
@@ -262,7 +276,7 @@ fn nonzero(names: &[String], values: &[f64]) -> Entries<f64> {
         names
             .iter()
             .zip(values)
-            .filter(|(_, &v)| v != 0.0)
+            .filter(|&(_, &v)| v != 0.0)
             .map(|(n, &v)| (n.clone(), v))
             .collect(),
     )
@@ -328,7 +342,11 @@ fn resolve(file: &str, entry: &str, options: &Options) -> Result<PathBuf, Import
             entry,
             format!(
                 "map file \"{file}\" not found; tried {} (give --root DIR, the folder grstapse ran in)",
-                tried.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", ")
+                tried
+                    .iter()
+                    .map(|p| p.display().to_string())
+                    .collect::<Vec<_>>()
+                    .join(", ")
             ),
         )),
     }

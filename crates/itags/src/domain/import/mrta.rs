@@ -107,7 +107,7 @@ pub fn import(text: &str, name: &str) -> Result<Imported, ImportError> {
     let needs = |row: &[f64]| -> Vec<(usize, f64)> {
         row.iter()
             .enumerate()
-            .filter(|(_, &v)| v > 0.0)
+            .filter(|&(_, &v)| v > 0.0)
             .map(|(s, &v)| (s, v))
             .collect()
     };

@@ -2,7 +2,7 @@
 //! files use (`#` comments, `[a, b, c]` lists, quoted strings), read into
 //! [`MapYaml`] with errors that name the file, the line and the fix.
 
-use super::{format_error, MapConvention, MapMode, MapYaml, RosMapError};
+use super::{MapConvention, MapMode, MapYaml, RosMapError, format_error};
 use crate::problem::diagnostic::edit_distance;
 
 /// A value of the flat YAML `map_server` files use: a scalar (quotes
@@ -172,7 +172,7 @@ fn parse_scalar(s: &str) -> Result<String, String> {
                     return match chars.as_str().trim() {
                         "" => Ok(out),
                         after => Err(format!("\"{after}\" after the closing quote")),
-                    }
+                    };
                 }
                 '\\' => out.push(match chars.next() {
                     Some('n') => '\n',
@@ -182,7 +182,7 @@ fn parse_scalar(s: &str) -> Result<String, String> {
                         return Err(format!(
                             "unknown escape \\{}",
                             other.map(String::from).unwrap_or_default()
-                        ))
+                        ));
                     }
                 }),
                 c => out.push(c),
@@ -277,7 +277,9 @@ pub fn read_yaml_as(
             return Err(format_error(
                 file,
                 Some(*line),
-                format!("unknown key \"{key}\"; did you mean \"{known}\"? (a misspelt key would be ignored)"),
+                format!(
+                    "unknown key \"{key}\"; did you mean \"{known}\"? (a misspelt key would be ignored)"
+                ),
             ));
         }
     }
@@ -315,7 +317,9 @@ pub fn read_yaml_as(
     {
         return Err(err(
             occ_line,
-            format!("occupied_thresh {occupied_thresh} and free_thresh {free_thresh}: both must be probabilities in [0, 1], free_thresh no larger than occupied_thresh"),
+            format!(
+                "occupied_thresh {occupied_thresh} and free_thresh {free_thresh}: both must be probabilities in [0, 1], free_thresh no larger than occupied_thresh"
+            ),
         ));
     }
     let mode = match keys.get("mode") {
@@ -374,7 +378,9 @@ fn origin(keys: &Keys, convention: MapConvention) -> Result<[f64; 3], RosMapErro
         return Err(format_error(
             file,
             Some(line),
-            format!("origin yaw is {yaw}; itags reads only maps that are not rotated (yaw 0): rotate the image and set the yaw to 0"),
+            format!(
+                "origin yaw is {yaw}; itags reads only maps that are not rotated (yaw 0): rotate the image and set the yaw to 0"
+            ),
         ));
     }
     Ok([x, y, yaw])

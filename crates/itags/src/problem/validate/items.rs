@@ -3,10 +3,10 @@
 
 use super::names::Names;
 use super::places::Sites;
-use super::{item_name, root, Checker};
+use super::{Checker, item_name, root};
 use crate::problem::diagnostic::{Diagnostic, JsonPath};
 use crate::problem::file::SpeciesSpec;
-use crate::problem::{ranges, Robot, Species, SpeciesId, Task};
+use crate::problem::{Robot, Species, SpeciesId, Task, ranges};
 
 /// Checks every species, then their names. A species is `None` when it
 /// cannot be built at all.

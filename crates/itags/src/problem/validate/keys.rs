@@ -6,7 +6,7 @@
 
 use serde::de::{self, Deserialize, Visitor};
 
-use crate::problem::diagnostic::{edit_distance, Diagnostic, JsonPath, Segment};
+use crate::problem::diagnostic::{Diagnostic, JsonPath, Segment, edit_distance};
 use crate::problem::file::{
     BoundsSpec, MapObject, ObstacleSpec, ProblemFile, RegionSpec, RobotSpec, SolverSpec,
     SpeciesSpec, TaskSpec,

@@ -4,10 +4,10 @@
 use std::path::{Path, PathBuf};
 
 use super::names::Names;
-use super::{item_name, root, Checker};
-use crate::geometry::{num, Point, Rect};
+use super::{Checker, item_name, root};
+use crate::geometry::{Point, Rect, num};
 use crate::names::UnknownName;
-use crate::problem::diagnostic::{closest, Diagnostic, JsonPath};
+use crate::problem::diagnostic::{Diagnostic, JsonPath, closest};
 use crate::problem::file::{BoundsSpec, MapObject, MapSpec};
 use crate::problem::{
     Blocked, Map, MapFileFormat, MapSource, Obstacle, PolygonMap, Region, SpaceId,
@@ -49,7 +49,7 @@ type Areas = (Vec<(Obstacle, bool)>, Vec<(Region, bool)>);
 
 /// Why point `p` is too far from the origin for the solver, or None.
 pub(super) fn too_far(p: Point) -> Option<String> {
-    use crate::problem::ranges::{num, COORDINATE};
+    use crate::problem::ranges::{COORDINATE, num};
     (p.x.abs() > COORDINATE || p.y.abs() > COORDINATE).then(|| {
         format!(
             "point ({}, {}) is farther than {} m from the origin in x or y",
@@ -105,7 +105,7 @@ pub(super) fn map(c: &mut Checker, spec: &MapSpec, base: Option<&Path>) -> MapOu
             return MapOutcome {
                 map: Some(Map::Open),
                 ..MapOutcome::default()
-            }
+            };
         }
         MapSpec::Object(o) => o,
     };

@@ -27,17 +27,16 @@ use serde_json::Value;
 use self::names::Names;
 use self::precedence::{Order, Pair};
 use super::diagnostic::{Diagnostic, JsonPath, Report, Segment, Severity};
-use super::file::{Entries, ProblemFile, PROBLEM_FORMAT};
+use super::file::{Entries, PROBLEM_FORMAT, ProblemFile};
 use super::locate::locate;
 use super::ranges::{self, out_of_range};
 use super::{
     Map, Place, PointId, Problem, Robot, SpaceId, Species, Task, TaskId, TraitMatrix, Validated,
 };
-use crate::geometry::{check_ring, Point, RingDefect};
+use crate::geometry::{Point, RingDefect, check_ring};
 
 /// The hint of a number outside its range.
-const RANGES_HELP: &str =
-    "itags keeps numbers in ranges within which every time it computes stays finite and precise; see \"Ranges\" in docs/format.md";
+const RANGES_HELP: &str = "itags keeps numbers in ranges within which every time it computes stays finite and precise; see \"Ranges\" in docs/format.md";
 
 /// Reads JSON text and validates it: syntax, format tag and shape errors
 /// stop at the first; then unknown keys and every validation diagnostic,

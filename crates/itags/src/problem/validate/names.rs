@@ -3,7 +3,7 @@
 
 use std::collections::BTreeMap;
 
-use crate::problem::diagnostic::{closest, Diagnostic, JsonPath};
+use crate::problem::diagnostic::{Diagnostic, JsonPath, closest};
 
 /// Name-to-index table of one kind of item, reporting empty and repeated
 /// names as it is built.

@@ -3,7 +3,7 @@
 
 use super::map::check_point;
 use super::names::Names;
-use super::{item_name, root, Checker};
+use super::{Checker, item_name, root};
 use crate::geometry::{Point, Rect};
 use crate::problem::diagnostic::JsonPath;
 use crate::problem::file::{PointSpec, ProblemFile};

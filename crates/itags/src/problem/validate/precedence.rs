@@ -3,9 +3,9 @@
 //! precedence already implies.
 
 use super::names::Names;
-use super::{root, Checker};
-use crate::problem::diagnostic::Diagnostic;
+use super::{Checker, root};
 use crate::problem::TaskNetwork;
+use crate::problem::diagnostic::Diagnostic;
 
 /// A `precedence` or `mutex` pair; a side is `None` when its name did not
 /// resolve (both are `None` for a task paired with itself).

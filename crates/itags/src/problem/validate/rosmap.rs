@@ -4,14 +4,14 @@
 
 use std::path::{Path, PathBuf};
 
-use super::map::{spaces_list, too_far, MapOutcome};
-use super::{root, Checker};
+use super::map::{MapOutcome, spaces_list, too_far};
+use super::{Checker, root};
+use crate::UnknownName;
 use crate::geometry::Point;
 use crate::problem::diagnostic::Diagnostic;
 use crate::problem::file::MapObject;
 use crate::problem::ros::{self, CellState, MapConvention, OccupancyGrid, UnknownCells};
 use crate::problem::{Map, MapSource, Obstacle, PolygonMap, SpaceId};
-use crate::UnknownName;
 
 /// A ROS map's cells, kept during validation to name what blocks a point.
 pub(super) struct GridCells {

@@ -1,11 +1,11 @@
 //! The problem's `solver` options: alpha, algorithm and planner names, and
 //! limits.
 
-use super::{root, Checker};
+use super::{Checker, root};
 use crate::names::UnknownName;
 use crate::problem::diagnostic::Diagnostic;
 use crate::problem::file::SolverSpec;
-use crate::problem::{ranges, Algorithm, PlannerKind};
+use crate::problem::{Algorithm, PlannerKind, ranges};
 
 /// Checks the `solver` options a problem file carries.
 pub(super) fn solver(c: &mut Checker, s: &SolverSpec) {

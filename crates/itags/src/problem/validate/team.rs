@@ -3,7 +3,7 @@
 
 use super::map::blocked_reason;
 use super::rosmap::GridCells;
-use super::{item_name, root, Checker};
+use super::{Checker, item_name, root};
 use crate::geometry::num;
 use crate::problem::diagnostic::Diagnostic;
 use crate::problem::traits::unmet;

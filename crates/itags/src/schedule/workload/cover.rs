@@ -2,9 +2,9 @@
 //! weights, that meets the task's traits (module documentation of
 //! `workload`, **Coalitions**).
 
-use super::{Scratch, EXACT_TRAITS};
-use crate::problem::traits::TRAIT_TOLERANCE;
+use super::{EXACT_TRAITS, Scratch};
 use crate::problem::Problem;
+use crate::problem::traits::TRAIT_TOLERANCE;
 
 /// One task's covering problem: who its coalition must hold, and what the
 /// robots that may join must bring.

@@ -52,8 +52,8 @@
 
 use cover::Cover;
 
-use crate::problem::traits::TRAIT_TOLERANCE;
 use crate::problem::Problem;
+use crate::problem::traits::TRAIT_TOLERANCE;
 
 mod cover;
 

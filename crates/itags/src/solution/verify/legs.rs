@@ -6,8 +6,8 @@
 use std::collections::BTreeMap;
 
 use super::rules::{Planned, Verifier};
-use super::{geq, names, near, num, pt, tolerance, Rule};
-use crate::geometry::{polyline_length, Point};
+use super::{Rule, geq, names, near, num, pt, tolerance};
+use crate::geometry::{Point, polyline_length};
 use crate::problem::{RobotId, TaskId};
 use crate::solution::file::{Leg, RobotPlan};
 

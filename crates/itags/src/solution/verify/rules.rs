@@ -5,10 +5,10 @@
 use std::collections::{BTreeMap, BTreeSet};
 
 use super::space::SpaceCheck;
-use super::{eq, geq, more_segments, names, near, num, pt, Rule, Violation};
-use crate::geometry::{polyline_length, Point};
-use crate::problem::{Problem, RobotId, TaskId, TRAIT_TOLERANCE};
-use crate::solution::file::{RobotPlan, SolutionFile, TaskPlan, SOLUTION_FORMAT};
+use super::{Rule, Violation, eq, geq, more_segments, names, near, num, pt};
+use crate::geometry::{Point, polyline_length};
+use crate::problem::{Problem, RobotId, TRAIT_TOLERANCE, TaskId};
+use crate::solution::file::{RobotPlan, SOLUTION_FORMAT, SolutionFile, TaskPlan};
 
 /// Checks one solution against its problem, collecting violations.
 pub(super) struct Verifier<'a> {

@@ -2,11 +2,11 @@
 //! may follow a path, checked against the obstacles and regions near each
 //! segment (see the parent module's "Free space" for the rules).
 
-use super::{num, pt, VERIFIER_CLEARANCE_SLACK};
+use super::{VERIFIER_CLEARANCE_SLACK, num, pt};
 use crate::geometry::{
-    lerp, orient, point_segment_distance, project_onto_segment, ring_contains,
-    ring_contains_or_touches, ring_edges, seam_probe, segment_meets_rect, segment_segment_distance,
-    segments_cross, Point, Rect, LENGTH_EPS,
+    LENGTH_EPS, Point, Rect, lerp, orient, point_segment_distance, project_onto_segment,
+    ring_contains, ring_contains_or_touches, ring_edges, seam_probe, segment_meets_rect,
+    segment_segment_distance, segments_cross,
 };
 use crate::problem::{Map, Obstacle, PolygonMap, Problem, Region, SpaceId};
 
@@ -369,7 +369,7 @@ impl<'a> SpaceCheck<'a> {
                             pt(q),
                             num(r),
                             pt(s)
-                        ))
+                        ));
                     }
                 }
             }

@@ -4,8 +4,8 @@
 
 use crate::common;
 
-use itags::domain::emergency::Emergency;
 use itags::domain::MapKind;
+use itags::domain::emergency::Emergency;
 use itags::problem::Problem;
 use itags::solution::verify;
 use itags::solve::{Algorithm, SolveOptions, Solver, Status};

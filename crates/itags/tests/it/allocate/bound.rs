@@ -12,7 +12,7 @@ use itags::domain::mrta::Mrta;
 use itags::domain::random::random_allocation;
 use itags::motion::{Motion, PlannerKind};
 use itags::problem::{Allocation, Problem, RobotId, TaskId};
-use itags::schedule::{lower_bound, optimal_makespan, Scheduler, TabuParams};
+use itags::schedule::{Scheduler, TabuParams, lower_bound, optimal_makespan};
 use itags::solution::verify;
 use itags::solve::{Algorithm, SolveOptions, Solver, Status};
 use rand::{Rng, SeedableRng};

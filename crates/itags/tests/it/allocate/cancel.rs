@@ -8,7 +8,7 @@
 use std::time::Duration;
 
 use itags::domain::icra2021::Icra2021;
-use itags::{solve, verify, Algorithm, Cancel, Outcome, Problem, SolveOptions, Status};
+use itags::{Algorithm, Cancel, Outcome, Problem, SolveOptions, Status, solve, verify};
 use strum::IntoEnumIterator;
 
 /// An ICRA 2021 problem of `robots` robots and `tasks` tasks.

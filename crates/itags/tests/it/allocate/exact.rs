@@ -6,7 +6,7 @@ use crate::common;
 use itags::motion::{Motion, PlannerKind};
 use itags::problem::traits::task_mismatch;
 use itags::problem::{Allocation, Problem, RobotId, TaskId};
-use itags::schedule::{optimal_makespan, Scheduler, TabuParams};
+use itags::schedule::{Scheduler, TabuParams, optimal_makespan};
 use itags::solution::verify;
 use itags::solve::{Algorithm, SolveOptions, Solver, Status};
 
@@ -123,12 +123,13 @@ fn exact_at_a_time_limit_returns_the_best_found() {
     let e = o.stats.exact.clone().unwrap();
     assert!(!e.proven_optimal);
     assert_eq!(o.status, Status::Solved, "{:?}", o.reason);
-    assert!(o
-        .stats
-        .stopped_by
-        .as_deref()
-        .unwrap()
-        .contains("time limit"));
+    assert!(
+        o.stats
+            .stopped_by
+            .as_deref()
+            .unwrap()
+            .contains("time limit")
+    );
     assert!(verify(&p, &o.solution).is_empty());
     let makespan = o.solution.makespan.unwrap();
     assert!(o.stats.lower_bound <= makespan);

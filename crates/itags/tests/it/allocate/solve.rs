@@ -53,9 +53,14 @@ fn every_solution_verifies_on_random_problems() {
                             outcome.solution.stats["nodes_expanded"],
                             outcome.stats.expanded
                         );
-                        let (bound, makespan) =
-                            (outcome.stats.lower_bound, outcome.solution.makespan.unwrap());
-                        assert!(bound <= makespan + 1e-9 * makespan, "seed {seed}: {bound} > {makespan}");
+                        let (bound, makespan) = (
+                            outcome.stats.lower_bound,
+                            outcome.solution.makespan.unwrap(),
+                        );
+                        assert!(
+                            bound <= makespan + 1e-9 * makespan,
+                            "seed {seed}: {bound} > {makespan}"
+                        );
                         assert!(bound >= outcome.stats.makespan_best);
                         above_best += usize::from(bound > outcome.stats.makespan_best);
                         solved += 1;

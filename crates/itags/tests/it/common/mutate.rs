@@ -4,10 +4,10 @@
 
 use std::path::PathBuf;
 
-use rand::seq::SliceRandom;
 use rand::Rng;
+use rand::seq::SliceRandom;
 use rand_pcg::Pcg64Mcg;
-use serde_json::{json, Value};
+use serde_json::{Value, json};
 
 /// The folder of the example problems.
 pub fn examples_dir() -> PathBuf {

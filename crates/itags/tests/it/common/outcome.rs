@@ -3,11 +3,11 @@
 //! reason when unsolved, and a printed solution that verifies.
 #![allow(dead_code)] // each test file uses what it needs
 
-use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::time::Duration;
 
 use itags::motion::Motion;
-use itags::solution::{verify, SolutionFile};
+use itags::solution::{SolutionFile, verify};
 use itags::{Algorithm, Problem, SolveOptions, Solver, Status};
 
 /// One way to solve: a name for messages, the algorithm, alpha and the

@@ -3,8 +3,8 @@
 #![allow(dead_code)] // each test file uses what it needs
 
 use itags::problem::Problem;
-use itags::solution::verify::{verify, Rule, Violation};
 use itags::solution::SolutionFile;
+use itags::solution::verify::{Rule, Violation, verify};
 use serde_json::Value;
 
 pub fn problem(v: &Value) -> Problem {

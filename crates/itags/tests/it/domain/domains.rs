@@ -9,10 +9,10 @@ use std::path::Path;
 
 use itags::domain::emergency::Emergency;
 use itags::domain::icra2021::Icra2021;
-use itags::domain::{rebase_map_file, MapKind, RobocupMapFile};
+use itags::domain::{MapKind, RobocupMapFile, rebase_map_file};
 use itags::geometry::Point;
 use itags::motion::{Motion, PlannerKind};
-use itags::problem::{robocup, to_pretty_json, Map, Problem, SpeciesId};
+use itags::problem::{Map, Problem, SpeciesId, robocup, to_pretty_json};
 use itags::solution::verify;
 use itags::solve::{SolveOptions, Solver, Status};
 
@@ -185,10 +185,11 @@ fn emergency_problems_are_deterministic_valid_and_trait_feasible() {
                 assert!(net.precedes(i, id(format!("rebuild-{k}"))));
                 let shutoff = p.task_by_name(&format!("shutoff-{k}")).unwrap();
                 let clear = p.task_by_name(&t.name).unwrap();
-                assert!(p
-                    .mutex()
-                    .iter()
-                    .any(|&pair| pair == (shutoff, clear) || pair == (clear, shutoff)));
+                assert!(
+                    p.mutex()
+                        .iter()
+                        .any(|&pair| pair == (shutoff, clear) || pair == (clear, shutoff))
+                );
                 assert_eq!(
                     t.from.point,
                     task_named(&p, &format!("rebuild-{k}")).from.point

@@ -6,18 +6,18 @@
 use std::sync::Arc;
 
 use itags::domain::maps::{
-    blocking_polygons, blocks, city, free_points, map_bounds, BlocksMap, CityMap,
+    BlocksMap, CityMap, blocking_polygons, blocks, city, free_points, map_bounds,
 };
 use itags::geometry::{
-    check_ring, ring_boundary_distance, ring_contains, ring_edges, segments_intersect, Point,
+    Point, check_ring, ring_boundary_distance, ring_contains, ring_edges, segments_intersect,
 };
 use itags::motion::visibility::Visibility;
 use itags::motion::{FreeSpace, SpacePlanner};
-use itags::problem::file::{
-    Entries, MapObject, MapSpec, PointSpec, ProblemFile, RobotSpec, SpeciesSpec, TaskSpec,
-    PROBLEM_FORMAT,
-};
 use itags::problem::Problem;
+use itags::problem::file::{
+    Entries, MapObject, MapSpec, PROBLEM_FORMAT, PointSpec, ProblemFile, RobotSpec, SpeciesSpec,
+    TaskSpec,
+};
 
 /// Distance between two rings: 0 when edges meet or one holds a vertex of
 /// the other, else the least vertex-to-edge distance both ways (for
@@ -208,9 +208,10 @@ fn free_points_are_clear_of_what_blocks_their_space() {
     // buildings: over many points, some do.
     let map = &maps[0];
     let air = free_points(map, "air", 0.0, 2000, 4);
-    assert!(air
-        .iter()
-        .any(|&p| map.obstacles.iter().any(|o| ring_contains(&o.polygon, p))));
+    assert!(
+        air.iter()
+            .any(|&p| map.obstacles.iter().any(|o| ring_contains(&o.polygon, p)))
+    );
 }
 
 #[test]

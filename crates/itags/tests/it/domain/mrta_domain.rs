@@ -6,7 +6,7 @@ use crate::common;
 use common::generated::{assert_trait_feasible, task_named};
 use itags::domain::mrta::Mrta;
 use itags::geometry::Point;
-use itags::problem::{to_pretty_json, Map, Problem};
+use itags::problem::{Map, Problem, to_pretty_json};
 
 use itags::solve::Status;
 
@@ -77,9 +77,11 @@ fn assert_mrta_form(p: &Problem, skills: usize, precedence: usize, return_depot:
         assert!((50.0..=100.0).contains(&t.duration) && t.duration.fract() == 0.0);
         let at = p.point(t.from.point);
         assert_eq!(t.from.point, t.to.point);
-        assert!([at.x, at.y]
-            .iter()
-            .all(|c| c.fract() == 0.0 && (0.0..=100.0).contains(c)));
+        assert!(
+            [at.x, at.y]
+                .iter()
+                .all(|c| c.fract() == 0.0 && (0.0..=100.0).contains(c))
+        );
         sites.push(at);
     }
     let distinct: std::collections::BTreeSet<(i64, i64)> =
@@ -227,10 +229,11 @@ fn mrta_return_depot_ends_with_everyone_at_the_end_depot() {
             }
         }
         for t in 0..end {
-            assert!(p
-                .precedence()
-                .iter()
-                .any(|&(a, b)| (a.index(), b.index()) == (t, end)));
+            assert!(
+                p.precedence()
+                    .iter()
+                    .any(|&(a, b)| (a.index(), b.index()) == (t, end))
+            );
             assert!(p.network().precedes(t, end));
         }
         assert_eq!(p.precedence().len(), 2 + end);

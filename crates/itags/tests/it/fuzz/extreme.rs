@@ -19,12 +19,12 @@ mod spec;
 
 use std::time::Duration;
 
-use common::outcome::{solve_all, Tally};
+use common::outcome::{Tally, solve_all};
 use itags::Problem;
 use proptest::prelude::*;
 use proptest::strategy::ValueTree;
 use proptest::test_runner::{Config, RngSeed, TestRunner};
-use spec::{spec, Spec};
+use spec::{Spec, spec};
 
 /// Each run's time limit: a safety net (the node limits end most first).
 const TIME_LIMIT: Duration = Duration::from_millis(500);

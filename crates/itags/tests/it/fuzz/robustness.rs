@@ -4,7 +4,7 @@
 
 use crate::common;
 
-use common::mutate::{byte_mutant, example_texts, Structural};
+use common::mutate::{Structural, byte_mutant, example_texts};
 use std::path::PathBuf;
 
 use itags::problem::Problem;

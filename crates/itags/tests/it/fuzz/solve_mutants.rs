@@ -9,8 +9,8 @@ use crate::common;
 
 use std::time::{Duration, Instant};
 
-use common::mutate::{byte_mutant, example_texts, examples_dir, Structural};
-use common::outcome::{solve_all, Tally};
+use common::mutate::{Structural, byte_mutant, example_texts, examples_dir};
+use common::outcome::{Tally, solve_all};
 use itags::Problem;
 use rand::SeedableRng;
 use rand_pcg::Pcg64Mcg;

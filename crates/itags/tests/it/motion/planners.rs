@@ -4,7 +4,7 @@
 use std::sync::Arc;
 
 use itags::domain::random::RandomProblem;
-use itags::geometry::{polyline_length, Point, Rect};
+use itags::geometry::{Point, Rect, polyline_length};
 use itags::motion::straight::Straight;
 use itags::motion::visibility::Visibility;
 use itags::motion::{FreeSpace, Motion, MotionError, NotFree, PlannerKind, SpacePlanner};
@@ -567,7 +567,11 @@ fn lazy_prm_lengths_are_close_to_visibility_on_the_median() {
     ratios.sort_by(f64::total_cmp);
     let median = ratios[ratios.len() / 2];
     let worst = ratios[ratios.len() - 1];
-    eprintln!("lazy-prm / visibility over {} queries: median {median:.4}, 90% {:.4}, worst {worst:.4}; not found {not_found}", ratios.len(), ratios[ratios.len() * 9 / 10]);
+    eprintln!(
+        "lazy-prm / visibility over {} queries: median {median:.4}, 90% {:.4}, worst {worst:.4}; not found {not_found}",
+        ratios.len(),
+        ratios[ratios.len() * 9 / 10]
+    );
     bending.sort_by(f64::total_cmp);
     let bent = bending[bending.len() / 2];
     eprintln!(

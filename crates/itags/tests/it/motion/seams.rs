@@ -12,7 +12,7 @@ use itags::geometry::Point;
 use itags::motion::Motion;
 use itags::problem::{PlannerKind, SpeciesId};
 use itags::solution::verify::{check_path, verify};
-use itags::{solve, Problem, SolveOptions, Status};
+use itags::{Problem, SolveOptions, Status, solve};
 use serde_json::json;
 
 /// Bounds [0, 1]^2 with obstacles: `edge` touching the right side of the

@@ -8,7 +8,7 @@ use itags::domain::mrta::{Mrta, MrtaInstance};
 use itags::problem::Problem;
 use itags::solution::verify;
 use itags::solve::{Algorithm, SolveOptions, Solver, Status};
-use serde_json::{json, Value};
+use serde_json::{Value, json};
 
 fn data() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/mrta-benchmark")

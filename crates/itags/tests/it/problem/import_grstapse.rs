@@ -13,15 +13,15 @@
 
 use std::path::{Path, PathBuf};
 
-use itags::domain::import::grstapse::{import, Options};
+use itags::domain::import::grstapse::{Options, import};
 use itags::domain::import::{ImportError, Imported};
-use itags::geometry::{polyline_length, Point};
+use itags::geometry::{Point, polyline_length};
 use itags::motion::{Motion, PlannerKind};
 use itags::problem::file::{MapSpec, PointSpec};
 use itags::problem::{Problem, SpeciesId};
 use itags::solution::verify;
 use itags::solve::{SolveOptions, Solver, Status};
-use serde_json::{json, Value};
+use serde_json::{Value, json};
 
 fn data() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/grstapse")
@@ -487,7 +487,7 @@ fn under_map_servers_convention_the_same_files_mean_another_map() {
 
 #[test]
 fn the_grstapse_convention_reads_only_what_grstapse_reads() {
-    use itags::problem::ros::{load_as, CellState, MapConvention};
+    use itags::problem::ros::{CellState, MapConvention, load_as};
     let dir = std::env::temp_dir().join(format!("itags-grstapse-yaml-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     // No negate or thresholds, and an origin of two numbers: enough for

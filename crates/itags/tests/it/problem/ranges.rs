@@ -7,7 +7,7 @@ use std::path::PathBuf;
 
 use itags::problem::ranges;
 use itags::solution::verify;
-use itags::{solve, Problem, SolveOptions, Status};
+use itags::{Problem, SolveOptions, Status, solve};
 use serde_json::Value;
 
 fn data(name: &str) -> PathBuf {

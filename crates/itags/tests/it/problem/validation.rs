@@ -3,7 +3,7 @@
 //! (path, name, numbers) and where it is.
 
 use itags::problem::{Diagnostic, Location, Problem, ProblemFile, Report, Severity};
-use serde_json::{json, Value};
+use serde_json::{Value, json};
 
 /// A small valid problem whose numbers the tests below refer to.
 ///
@@ -181,9 +181,11 @@ fn repeated_keys_in_trait_maps_and_places_are_errors() {
     assert!(d.message.contains("trait \"water\" appears twice"));
     let t = text(&base()).replacen("\"depot\": [", "\"depot\": [1, 1], \"depot\": [", 1);
     let report = Problem::parse(&t, None).unwrap_err();
-    assert!(report
-        .errors()
-        .any(|d| d.message.contains("duplicate place name \"depot\"")));
+    assert!(
+        report
+            .errors()
+            .any(|d| d.message.contains("duplicate place name \"depot\""))
+    );
 }
 
 #[test]
@@ -257,9 +259,11 @@ fn negative_and_non_finite_numbers() {
     // JSON cannot spell infinity; 1e999 overflows and is refused by the parser.
     let t = text(&base()).replacen("\"duration\": 30", "\"duration\": 1e999", 1);
     let report = Problem::parse(&t, None).unwrap_err();
-    assert!(report.diagnostics[0]
-        .message
-        .contains("number out of range"));
+    assert!(
+        report.diagnostics[0]
+            .message
+            .contains("number out of range")
+    );
     // A document built in code can hold non-finite numbers.
     let mut file: ProblemFile = serde_json::from_value(base()).unwrap();
     file.tasks[0].duration = f64::NAN;
@@ -272,9 +276,11 @@ fn negative_and_non_finite_numbers() {
         paths,
         ["species[0].speed", "robots[0].at", "tasks[0].duration"]
     );
-    assert!(report
-        .errors()
-        .all(|d| d.message.contains("not finite") || d.message.contains("not a finite")));
+    assert!(
+        report
+            .errors()
+            .all(|d| d.message.contains("not finite") || d.message.contains("not a finite"))
+    );
 }
 
 #[test]
@@ -580,9 +586,11 @@ fn map_file_references() {
     });
     let report =
         Problem::parse(&text(&v), Some(std::path::Path::new("/nonexistent-dir"))).unwrap_err();
-    assert!(report
-        .errors()
-        .any(|d| d.path.to_string() == "map.file" && d.message.contains("does not exist")));
+    assert!(
+        report
+            .errors()
+            .any(|d| d.path.to_string() == "map.file" && d.message.contains("does not exist"))
+    );
     let v = mutated(|v| v["map"] = json!("closed"));
     let report = parse(&v).unwrap_err();
     assert_eq!(report.diagnostics[0].path.to_string(), "map");
@@ -646,15 +654,19 @@ fn a_misspelt_key_is_an_error_naming_the_key_meant() {
     }
     // Top level and solver options too.
     let v = mutated(|v| v["precedense"] = json!([]));
-    assert!(parse(&v)
-        .unwrap_err()
-        .render(None)
-        .contains("did you mean \"precedence\""));
+    assert!(
+        parse(&v)
+            .unwrap_err()
+            .render(None)
+            .contains("did you mean \"precedence\"")
+    );
     let v = mutated(|v| v["solver"] = json!({"alpah": 0.5}));
-    assert!(parse(&v)
-        .unwrap_err()
-        .render(None)
-        .contains("did you mean \"alpha\""));
+    assert!(
+        parse(&v)
+            .unwrap_err()
+            .render(None)
+            .contains("did you mean \"alpha\"")
+    );
 }
 
 #[test]

@@ -6,8 +6,8 @@
 use crate::common;
 
 use common::verify::*;
-use itags::solution::verify::{tolerance, Rule};
-use serde_json::{json, Value};
+use itags::solution::verify::{Rule, tolerance};
+use serde_json::{Value, json};
 
 // ---------------------------------------------------------------------------
 // An open map: two robots, three tasks and two milestones.
@@ -449,7 +449,7 @@ type Mutation<'a> = Box<dyn Fn(&mut Value) + 'a>;
 #[test]
 fn the_verifier_is_exact_at_every_scale() {
     use itags::domain::random::RandomProblem;
-    use itags::{solve, SolveOptions, Status};
+    use itags::{SolveOptions, Status, solve};
     // Offsets up to the edge of the coordinate range (1e7 m), durations up
     // to 6e6 s (the range ends at 1e7 s): clocks past 1e7 s.
     let scales = [(0.0, 1.0), (1e4, 100.0), (1e6, 1e4), (9.9e6, 1e5)];

@@ -5,9 +5,9 @@ use crate::common;
 
 use common::verify::*;
 use itags::problem::Problem;
-use itags::solution::verify::{verify, Rule};
 use itags::solution::SolutionFile;
-use serde_json::{json, Value};
+use itags::solution::verify::{Rule, verify};
+use serde_json::{Value, json};
 
 // ---------------------------------------------------------------------------
 // A polygon map: two touching boxes that block ground.
@@ -505,7 +505,8 @@ fn another_problems_solution_stops_at_the_mismatch() {
     let solution = itags::solve(&medium, itags::SolveOptions::default()).solution;
     let v = itags::verify(&small, &solution);
     assert_eq!(v.len(), 1, "{v:#?}");
-    assert!(v[0]
-        .message
-        .starts_with("the solution is for problem \"medium\", not \"small\""));
+    assert!(
+        v[0].message
+            .starts_with("the solution is for problem \"medium\", not \"small\"")
+    );
 }

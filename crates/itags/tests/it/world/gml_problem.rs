@@ -92,9 +92,11 @@ fn a_missing_or_broken_map_file_is_an_error() {
     let map = common::robocup_test_map();
     let missing = map.with_file_name("no-such-map.gml");
     let report = Problem::parse(&problem_text(&missing, 0.3), None).unwrap_err();
-    assert!(report
-        .errors()
-        .any(|d| d.path.to_string() == "map.file" && d.message.contains("does not exist")));
+    assert!(
+        report
+            .errors()
+            .any(|d| d.path.to_string() == "map.file" && d.message.contains("does not exist"))
+    );
     let dir = std::env::temp_dir().join(format!("itags-gml-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let broken = dir.join("broken.gml");

@@ -7,7 +7,7 @@ use crate::common;
 use std::collections::HashMap;
 use std::fmt::Write as _;
 
-use itags::geometry::{check_ring, ring_boundary_distance, ring_contains, Point};
+use itags::geometry::{Point, check_ring, ring_boundary_distance, ring_contains};
 use itags::problem::robocup::{self, RobocupError, RobocupMap};
 
 /// Ids of the elements opened by `tag` (`<rcr:road `, ...), in file order.

@@ -7,12 +7,12 @@ use crate::common;
 use std::path::{Path, PathBuf};
 
 use common::grid;
-use itags::domain::indoor::{indoor, pgm_bytes, write_ros_map, yaml_text, IndoorMap};
-use itags::geometry::{check_ring, polyline_length, ring_contains, signed_area, Point};
+use itags::domain::indoor::{IndoorMap, indoor, pgm_bytes, write_ros_map, yaml_text};
+use itags::geometry::{Point, check_ring, polyline_length, ring_contains, signed_area};
 use itags::motion::{Motion, PlannerKind};
 use itags::problem::ros::{
-    self, decode_image, grid as to_grid, read_yaml, CellState, MapMode, MapYaml, OccupancyGrid,
-    UnknownCells,
+    self, CellState, MapMode, MapYaml, OccupancyGrid, UnknownCells, decode_image, grid as to_grid,
+    read_yaml,
 };
 use itags::problem::{Map, Problem, SpeciesId};
 use rand::{Rng, SeedableRng};
@@ -419,7 +419,7 @@ fn any_bytes_give_an_image_or_an_error_never_a_panic() {
         for _ in 0..rng.gen_range(0..4) {
             if !bytes.is_empty() {
                 let k = rng.gen_range(0..bytes.len());
-                bytes[k] = rng.gen();
+                bytes[k] = rng.r#gen();
             }
         }
         if let Ok(image) = decode_image(&bytes, "x") {

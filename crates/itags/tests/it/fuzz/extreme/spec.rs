@@ -3,7 +3,7 @@
 
 use itags::problem::ranges;
 use proptest::prelude::*;
-use serde_json::{json, Value};
+use serde_json::{Value, json};
 
 /// A shape in the unit square, scaled onto the map's bounds.
 #[derive(Clone, Debug)]
