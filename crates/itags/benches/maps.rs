@@ -30,8 +30,9 @@ use itags::domain::indoor::{IndoorMap, indoor, write_ros_map};
 use itags::geometry::{Point, polyline_length};
 use itags::motion::visibility::Visibility;
 use itags::motion::{FreeSpace, Motion, SpacePlanner, free_spaces};
-use itags::problem::ros::{self, OccupancyGrid, UnknownCells};
-use itags::problem::{Map, Problem, SpeciesId};
+use itags::problem::{Problem, SpeciesId};
+use itags::world::Map;
+use itags::world::ros::{self, OccupancyGrid, UnknownCells};
 use rand::{Rng, SeedableRng};
 
 const RESOLUTION: f64 = 0.03;

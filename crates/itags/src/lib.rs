@@ -69,6 +69,7 @@ pub mod stats;
 mod stop;
 #[cfg(test)]
 mod sweep;
+pub mod world;
 
 pub use motion::{MotionError, SpacePlanner};
 pub use names::UnknownName;

@@ -2,7 +2,7 @@
 //! rust-analyzer's `tidy`: the layers only look down, and files and
 //! functions stay short enough to read.
 
-use std::collections::BTreeSet;
+use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 
 /// The library's layers, lowest first. A module may use modules of lower
@@ -13,13 +13,13 @@ const LAYERS: &[&[&str]] = &[
         "geometry", "bitset", "bytes", "names", "stats", "stop", "sweep",
     ],
     &["files"],
+    &["world"],
     &["problem"],
     &["solution"],
-    &["motion"],
-    &["schedule"],
+    &["motion", "render"],
+    &["schedule", "domain"],
     &["allocate", "baselines"],
     &["solve"],
-    &["domain", "render"],
     &["experiment"],
 ];
 
@@ -43,7 +43,7 @@ fn src() -> PathBuf {
 }
 
 /// The top-level module a source file belongs to (`problem` for
-/// `src/problem/validate/map.rs`, `stats` for `src/stats.rs`).
+/// `src/problem/validate/map/mod.rs`, `stats` for `src/stats.rs`).
 fn module_of(file: &Path) -> String {
     let rel = file.strip_prefix(src()).unwrap();
     let first = rel
@@ -116,19 +116,54 @@ fn crate_references(code: &str) -> BTreeSet<String> {
     found
 }
 
-/// Every use of a module that is not below its user, in words.
-fn violations(module: &str, code: &str) -> Vec<String> {
+/// The names lib.rs re-exports at the root (`pub use motion::{A, B};`),
+/// each with the module that defines it.
+fn root_exports(lib: &str) -> BTreeMap<String, String> {
+    let mut out = BTreeMap::new();
+    for item in lib.split(';') {
+        let Some(path) = item.trim_start().strip_prefix("pub use ") else {
+            continue;
+        };
+        let path: String = path.split_whitespace().collect();
+        let Some((module, rest)) = path.split_once("::") else {
+            continue;
+        };
+        let names = rest
+            .rsplit_once('{')
+            .map_or(rest, |(_, g)| g.trim_end_matches('}'));
+        for name in names.split(',').filter(|n| !n.is_empty()) {
+            let last = name.rsplit("::").next().unwrap_or(name);
+            out.insert(last.to_string(), module.to_string());
+        }
+    }
+    out
+}
+
+/// Every use of a module that is not below its user, and every use of a
+/// root re-export (which would hide the module it comes from), in words.
+fn violations(module: &str, code: &str, exports: &BTreeMap<String, String>) -> Vec<String> {
     let Some(own) = layer_of(module) else {
         return vec![format!(
             "module `{module}` is in no layer; add it to LAYERS in tests/tidy.rs"
         )];
     };
-    crate_references(code)
-        .into_iter()
-        .filter(|used| used != module)
-        .filter(|used| layer_of(used).is_some_and(|l| l >= own))
-        .map(|used| format!("`{module}` uses `crate::{used}`, which is not below it"))
-        .collect()
+    let mut out = Vec::new();
+    for used in crate_references(code) {
+        if let Some(from) = exports.get(&used).filter(|_| layer_of(&used).is_none()) {
+            out.push(format!(
+                "`{module}` uses `crate::{used}`, the root's re-export: name `crate::{from}::{used}`"
+            ));
+        } else if used != module && layer_of(&used).is_some_and(|l| l >= own) {
+            out.push(format!(
+                "`{module}` uses `crate::{used}`, which is not below it"
+            ));
+        }
+    }
+    out
+}
+
+fn lib_exports() -> BTreeMap<String, String> {
+    root_exports(&std::fs::read_to_string(src().join("lib.rs")).unwrap())
 }
 
 #[test]
@@ -136,14 +171,14 @@ fn layers_only_look_down() {
     let mut files = Vec::new();
     sources(&src(), &mut files);
     files.sort();
-    let mut errors = Vec::new();
+    let (mut errors, exports) = (Vec::new(), lib_exports());
     for file in &files {
         let module = module_of(file);
         if module == "lib" {
             continue;
         }
         let code = library_code(&std::fs::read_to_string(file).unwrap());
-        for e in violations(&module, &code) {
+        for e in violations(&module, &code, &exports) {
             errors.push(format!("{}: {e}", file.display()));
         }
     }
@@ -152,20 +187,50 @@ fn layers_only_look_down() {
 
 #[test]
 fn an_import_up_or_sideways_is_a_violation() {
+    let none = BTreeMap::new();
     let up = library_code("use crate::problem::Problem;\nuse crate::solve::Solver;\n");
     assert_eq!(
-        violations("allocate", &up),
+        violations("allocate", &up, &none),
         ["`allocate` uses `crate::solve`, which is not below it"]
     );
     let beside = "use crate::{baselines::Baseline, motion::Motion};";
     assert_eq!(
-        violations("allocate", beside),
+        violations("allocate", beside, &none),
         ["`allocate` uses `crate::baselines`, which is not below it"]
     );
     // Comments and test modules do not count.
     let tests = "// crate::solve\n#[cfg(test)]\nmod tests { use crate::solve::Solver; }";
-    assert!(violations("allocate", &library_code(tests)).is_empty());
-    assert_eq!(violations("newcomer", "").len(), 1);
+    assert!(violations("allocate", &library_code(tests), &none).is_empty());
+    assert_eq!(violations("newcomer", "", &none).len(), 1);
+}
+
+/// A root re-export names the module it comes from, so that a use of it
+/// inside the library is caught even when that module is below.
+#[test]
+fn a_use_of_a_root_re_export_is_a_violation() {
+    let lib = "pub use names::UnknownName;\npub use problem::{\n    Algorithm, Allocation,\n};\npub use solve::{a::B, c::D};";
+    let exports = root_exports(lib);
+    let pairs: Vec<(&str, &str)> = exports
+        .iter()
+        .map(|(k, v)| (k.as_str(), v.as_str()))
+        .collect();
+    assert_eq!(
+        pairs,
+        [
+            ("Algorithm", "problem"),
+            ("Allocation", "problem"),
+            ("B", "solve"),
+            ("D", "solve"),
+            ("UnknownName", "names")
+        ]
+    );
+    assert_eq!(
+        violations("problem", "use crate::UnknownName;", &exports),
+        [
+            "`problem` uses `crate::UnknownName`, the root's re-export: name `crate::names::UnknownName`"
+        ]
+    );
+    assert!(violations("problem", "use crate::names::UnknownName;", &exports).is_empty());
 }
 
 /// Longest a source file may be, in lines (the library's, the other

@@ -499,7 +499,7 @@ fn branch_and_bound<'a>(
 fn shortest_paths(problem: &Problem, planner: PlannerKind) -> bool {
     match planner {
         PlannerKind::Visibility => true,
-        PlannerKind::Straight => matches!(problem.map(), crate::problem::Map::Open),
+        PlannerKind::Straight => matches!(problem.map(), crate::world::Map::Open),
         PlannerKind::LazyPrm => false,
     }
 }

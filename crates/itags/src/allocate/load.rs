@@ -98,9 +98,9 @@ fn work(problem: &Problem, task: TaskId, robot: RobotId) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::allocate::reach::reachability;
     use crate::domain::random::RandomProblem;
     use crate::motion::Motion;
+    use crate::motion::reach::reachability;
     use crate::problem::PlannerKind;
     use crate::solve::{SolveOptions, Status, solve};
 

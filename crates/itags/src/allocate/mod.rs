@@ -21,7 +21,6 @@ mod insert;
 mod lns;
 mod load;
 mod nodes;
-mod reach;
 mod search;
 
 use std::time::{Duration, Instant};
@@ -378,18 +377,6 @@ pub struct Progress {
     pub best_apr: f64,
     /// The best makespan found so far (while improving).
     pub incumbent: Option<f64>,
-}
-
-/// The first task that no allocation can satisfy, in words, or None: the
-/// check every search makes before it starts (the robots that can reach a
-/// task, on a planner that finds a path whenever there is one, must bring
-/// what it requires). Generators use it to leave out hopeless problems.
-pub fn unreachable(problem: &Problem, motion: &Motion) -> Option<String> {
-    let never = crate::stop::Deadline::default();
-    match reach::reachability(problem, motion, PlannerKind::Visibility, &never) {
-        Err(reach::Unreached::Infeasible(reason)) => Some(reason),
-        Ok(_) | Err(reach::Unreached::Stopped) => None,
-    }
 }
 
 /// A first answer by best insertion from the empty allocation (see

@@ -7,7 +7,7 @@ use std::path::{Component, Path, PathBuf};
 use std::sync::Arc;
 
 use crate::problem::file::{MapSpec, ProblemFile};
-use crate::problem::robocup::{self, RobocupError, RobocupMap};
+use crate::world::robocup::{self, RobocupError, RobocupMap};
 
 /// The map a generated problem is set on.
 #[derive(Clone, Debug, PartialEq)]

@@ -73,7 +73,7 @@ pub enum Generator {
 
 /// How many times a generated problem on a RoboCup map is drawn again when
 /// some task of it cannot be met by the robots that can reach it (see
-/// [`allocate::unreachable`](crate::allocate::unreachable)).
+/// [`motion::unreachable`](crate::motion::unreachable)).
 pub const REDRAWS: u64 = 20;
 
 /// Mixed into the seed of a problem drawn again.
@@ -110,7 +110,7 @@ fn solvable(file: &ProblemFile) -> bool {
         Ok((problem, _)) => {
             let motion =
                 crate::motion::Motion::new(&problem, crate::problem::PlannerKind::Visibility, 0);
-            crate::allocate::unreachable(&problem, &motion).is_none()
+            crate::motion::unreachable(&problem, &motion).is_none()
         }
         Err(_) => true,
     }

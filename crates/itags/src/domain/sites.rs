@@ -16,8 +16,8 @@ use super::maps::{
 };
 use crate::geometry::{Point, Rect, ring_boundary_distance, ring_contains};
 use crate::problem::file::{MapObject, MapSpec};
-use crate::problem::robocup::RobocupMap;
-use crate::problem::{MapFileFormat, SpaceId};
+use crate::world::robocup::RobocupMap;
+use crate::world::{MapFileFormat, SpaceId};
 
 /// What a scenario unit's site is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -195,7 +195,7 @@ pub fn run_with(
     problem: &Problem,
     config: &Config,
     (limits, seed): (RunLimits, u64),
-    cancel: Option<crate::Cancel>,
+    cancel: Option<crate::stop::Cancel>,
 ) -> Record {
     let options = SolveOptions {
         cancel,

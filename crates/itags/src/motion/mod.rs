@@ -24,6 +24,7 @@ mod astar;
 mod freespace;
 pub mod lazy_prm;
 mod memo;
+pub(crate) mod reach;
 mod roadmap;
 pub mod straight;
 pub mod visibility;
@@ -35,10 +36,12 @@ use memo::Memo;
 use std::time::Instant;
 
 pub use freespace::{Corner, FreeSpace, NotFree, PLANNER_CLEARANCE_SLACK};
+pub use reach::unreachable;
 
 use crate::geometry::{Point, Rect, polyline_length};
 pub use crate::problem::PlannerKind;
-use crate::problem::{Map, PointId, Problem, SpeciesId};
+use crate::problem::{PointId, Problem, SpeciesId};
+use crate::world::Map;
 
 /// Why there is no path.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -220,8 +223,8 @@ fn build_space(problem: &Problem, space: usize, radius: f64) -> FreeSpace {
         Map::Polygons(m) => m,
         Map::File { geometry, .. } => geometry,
     };
-    let of_space = |spaces: &[crate::problem::SpaceId]| spaces.iter().any(|s| s.index() == space);
-    let blocking: Vec<(usize, &crate::problem::Obstacle)> = m
+    let of_space = |spaces: &[crate::world::SpaceId]| spaces.iter().any(|s| s.index() == space);
+    let blocking: Vec<(usize, &crate::world::Obstacle)> = m
         .obstacles
         .iter()
         .enumerate()

@@ -5,7 +5,8 @@ use super::file::{
     BoundsSpec, Entries, MapObject, MapSpec, ObstacleSpec, PROBLEM_FORMAT, PointSpec, ProblemFile,
     RegionSpec, RobotSpec, SolverSpec, SpeciesSpec, TaskSpec,
 };
-use super::{Map, MapFileFormat, MapSource, Problem, Site, SpaceId, TaskId};
+use super::{Problem, Site, TaskId};
+use crate::world::{Map, MapFileFormat, MapSource, SpaceId};
 
 /// The document that reads back as `p`.
 pub(super) fn to_file(p: &Problem) -> ProblemFile {

@@ -31,8 +31,9 @@ pub use palette::PALETTE;
 pub use png::{MAX_PIXELS, Png, PngError, Rasteriser, png};
 
 use crate::geometry::{Point, Rect};
-use crate::problem::{Map, PolygonMap, Problem};
+use crate::problem::Problem;
 use crate::solution::SolutionFile;
+use crate::world::{Map, PolygonMap};
 use palette::colour;
 use text::escape;
 

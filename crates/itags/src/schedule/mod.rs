@@ -48,8 +48,9 @@ use std::sync::OnceLock;
 use std::time::Instant;
 
 use crate::motion::{Motion, MotionError};
-use crate::problem::{Allocation, Map, Problem, RobotId, TaskId};
+use crate::problem::{Allocation, Problem, RobotId, TaskId};
 use crate::stop::Deadline;
+use crate::world::Map;
 
 /// Parameters of the tabu search.
 #[derive(Clone, Copy, Debug, PartialEq)]

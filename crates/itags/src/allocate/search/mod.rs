@@ -19,11 +19,11 @@ use super::children::{
 use super::heuristics::{apr_of, nsq, tetaq};
 use super::load::Load;
 use super::nodes::{Expanded, NODE_BYTES, Node, Origin, SEEN_BYTES, Seen, member_hash};
-use super::reach::{PHASE, Reach, Unreached, prepare};
 use super::{
     Evaluate, FoundBy, Progress, SearchOptions, SearchOutcome, SearchStats, time_limit_reached,
 };
 use crate::motion::Motion;
+use crate::motion::reach::{PHASE, Reach, Unreached, reachability};
 use crate::problem::traits::{task_mismatch, task_mismatch_with, total_required, trait_mismatch};
 use crate::problem::{Algorithm, Allocation, PlannerKind, Problem, RobotId, TaskId};
 use crate::schedule::solution::{solution_file, unsolved_file};
@@ -716,6 +716,24 @@ struct StatsDoc<'s> {
     evaluate: Evaluate,
     #[serde(flatten)]
     stats: &'s SearchStats,
+}
+
+/// The reachability check, then the robots' unavoidable work: everything
+/// the search needs before its root, within `deadline`.
+fn prepare(
+    problem: &Problem,
+    motion: &Motion,
+    planner: PlannerKind,
+    deadline: &Deadline,
+) -> Result<(Reach, Load), Unreached> {
+    if !motion.prepare(&|| deadline.passed()) {
+        return Err(Unreached::Stopped);
+    }
+    let reach = reachability(problem, motion, planner, deadline)?;
+    let essential = reach
+        .essential(problem, deadline)
+        .ok_or(Unreached::Stopped)?;
+    Ok((reach, Load::new(problem, essential)))
 }
 
 #[cfg(test)]

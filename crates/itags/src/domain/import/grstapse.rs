@@ -41,7 +41,7 @@ use crate::problem::file::{
     Entries, MapObject, MapSpec, PROBLEM_FORMAT, PointSpec, ProblemFile, RobotSpec, SpeciesSpec,
     TaskSpec,
 };
-use crate::problem::ros::MapConvention;
+use crate::world::ros::MapConvention;
 
 /// The space every imported species moves in.
 const SPACE: &str = "ground";

@@ -6,7 +6,8 @@
 
 use serde::de::{self, Deserialize, Visitor};
 
-use crate::problem::diagnostic::{Diagnostic, JsonPath, Segment, edit_distance};
+use crate::names::edit_distance;
+use crate::problem::diagnostic::{Diagnostic, JsonPath, Segment};
 use crate::problem::file::{
     BoundsSpec, MapObject, ObstacleSpec, ProblemFile, RegionSpec, RobotSpec, SolverSpec,
     SpeciesSpec, TaskSpec,

@@ -15,7 +15,6 @@ mod map;
 mod names;
 mod places;
 mod precedence;
-mod rosmap;
 mod solver;
 mod team;
 

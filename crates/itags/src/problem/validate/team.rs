@@ -2,12 +2,13 @@
 //! task points, trait capacity, and what is unused.
 
 use super::map::blocked_reason;
-use super::rosmap::GridCells;
+use super::map::rosmap::GridCells;
 use super::{Checker, item_name, root};
 use crate::geometry::num;
 use crate::problem::diagnostic::Diagnostic;
 use crate::problem::traits::unmet;
-use crate::problem::{Blocked, MapBoxes, PointId, PolygonMap, Robot, Site, Species, Task};
+use crate::problem::{PointId, Robot, Site, Species, Task};
+use crate::world::{Blocked, MapBoxes, PolygonMap};
 
 /// What the team checks share: the species, the robots whose species and
 /// start resolved, and the map to stand on.

@@ -8,7 +8,8 @@ use crate::geometry::{
     ring_contains, ring_contains_or_touches, ring_edges, seam_probe, segment_meets_rect,
     segment_segment_distance, segments_cross,
 };
-use crate::problem::{Map, Obstacle, PolygonMap, Problem, Region, SpaceId};
+use crate::problem::Problem;
+use crate::world::{Map, Obstacle, PolygonMap, Region, SpaceId};
 
 /// Pieces of the centre line no longer than this (map units) are skipped as
 /// too short to matter.

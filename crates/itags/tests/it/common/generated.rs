@@ -2,7 +2,8 @@
 #![allow(dead_code)] // each test file uses what it needs
 
 use itags::motion::Motion;
-use itags::problem::{Map, PointId, Problem, SpeciesId};
+use itags::problem::{PointId, Problem, SpeciesId};
+use itags::world::Map;
 
 /// Whether a robot of `species` can stand at `point` (the map's own rule:
 /// bounds, blocking obstacles, and the centre inside the space's regions).

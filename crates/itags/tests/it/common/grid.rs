@@ -9,7 +9,7 @@ use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
 use itags::geometry::Point;
-use itags::problem::ros::{OccupancyGrid, UnknownCells};
+use itags::world::ros::{OccupancyGrid, UnknownCells};
 
 /// The cells whose centre is at least `reach` from every blocked cell and
 /// from the grid's edge (row-major from the bottom). With `reach` the

@@ -12,9 +12,10 @@ use itags::domain::icra2021::Icra2021;
 use itags::domain::{MapKind, RobocupMapFile, rebase_map_file};
 use itags::geometry::Point;
 use itags::motion::{Motion, PlannerKind};
-use itags::problem::{Map, Problem, SpeciesId, robocup, to_pretty_json};
+use itags::problem::{Problem, SpeciesId, to_pretty_json};
 use itags::solution::verify;
 use itags::solve::{SolveOptions, Solver, Status};
+use itags::world::{Map, robocup};
 
 #[test]
 fn icra2021_problems_have_the_papers_shape() {
@@ -104,7 +105,7 @@ fn render_draws_every_obstacle_robot_task_and_leg() {
     let outcome = Solver::new(&p, SolveOptions::default()).solve();
     let svg = itags::render::svg(&p, Some(&outcome.solution));
     let count = |needle: &str| svg.matches(needle).count();
-    let itags::problem::Map::Polygons(m) = p.map() else {
+    let itags::world::Map::Polygons(m) = p.map() else {
         panic!()
     };
     assert_eq!(count(r#"<polygon class="obstacle""#), m.obstacles.len());

@@ -292,7 +292,7 @@ fn generated_maps_embed_in_valid_problems() {
         assert!(warnings.is_empty(), "{warnings:?}");
         assert_eq!(problem.tasks().len(), 4);
         match problem.map() {
-            itags::problem::Map::Polygons(m) => assert_eq!(m.obstacles.len(), n),
+            itags::world::Map::Polygons(m) => assert_eq!(m.obstacles.len(), n),
             other => panic!("{other:?}"),
         }
         // And the file reads back from its own JSON.

@@ -6,7 +6,8 @@ use crate::common;
 use common::generated::{assert_trait_feasible, task_named};
 use itags::domain::mrta::Mrta;
 use itags::geometry::Point;
-use itags::problem::{Map, Problem, to_pretty_json};
+use itags::problem::{Problem, to_pretty_json};
+use itags::world::Map;
 
 use itags::solve::Status;
 

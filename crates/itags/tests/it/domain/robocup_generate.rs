@@ -2,10 +2,10 @@
 //! 626 buildings, 1182 roads), whose roads are narrow and fall apart into
 //! pieces a ground robot cannot leave.
 
-use itags::allocate::unreachable;
 use itags::domain::icra2021::Icra2021;
 use itags::domain::{MapKind, RobocupMapFile};
 use itags::motion::Motion;
+use itags::motion::unreachable;
 use itags::problem::{PlannerKind, Problem};
 
 fn sakae() -> MapKind {

@@ -8,7 +8,8 @@ use itags::geometry::{Point, Rect, polyline_length};
 use itags::motion::straight::Straight;
 use itags::motion::visibility::Visibility;
 use itags::motion::{FreeSpace, Motion, MotionError, NotFree, PlannerKind, SpacePlanner};
-use itags::problem::{Map, Problem, SpeciesId};
+use itags::problem::{Problem, SpeciesId};
+use itags::world::Map;
 use proptest::prelude::*;
 
 fn p(x: f64, y: f64) -> Point {

@@ -487,7 +487,7 @@ fn under_map_servers_convention_the_same_files_mean_another_map() {
 
 #[test]
 fn the_grstapse_convention_reads_only_what_grstapse_reads() {
-    use itags::problem::ros::{CellState, MapConvention, load_as};
+    use itags::world::ros::{CellState, MapConvention, load_as};
     let dir = std::env::temp_dir().join(format!("itags-grstapse-yaml-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     // No negate or thresholds, and an origin of two numbers: enough for

@@ -62,12 +62,12 @@ fn examples_have_the_promised_sizes() {
     };
     let tiny = load("tiny.json");
     assert_eq!((tiny.robots().len(), tiny.tasks().len()), (2, 3));
-    assert_eq!(tiny.map(), &itags::problem::Map::Open);
+    assert_eq!(tiny.map(), &itags::world::Map::Open);
     let small = load("small.json");
     assert_eq!((small.robots().len(), small.tasks().len()), (5, 8));
     let spaces: Vec<&str> = small.spaces().iter().map(String::as_str).collect();
     assert!(spaces.contains(&"ground") && spaces.contains(&"air"));
-    assert!(matches!(small.map(), itags::problem::Map::Polygons(m) if !m.obstacles.is_empty()));
+    assert!(matches!(small.map(), itags::world::Map::Polygons(m) if !m.obstacles.is_empty()));
     let medium = load("medium.json");
     assert_eq!((medium.robots().len(), medium.tasks().len()), (10, 20));
 }

@@ -5,7 +5,8 @@ use crate::common;
 
 use itags::geometry::{lerp, ring_contains, ring_contains_or_touches};
 use itags::motion::{Motion, PlannerKind};
-use itags::problem::{Map, Problem, SpeciesId};
+use itags::problem::{Problem, SpeciesId};
+use itags::world::Map;
 
 fn problem_text(map: &std::path::Path, radius: f64) -> String {
     format!(

@@ -8,7 +8,7 @@ use std::collections::HashMap;
 use std::fmt::Write as _;
 
 use itags::geometry::{Point, check_ring, ring_boundary_distance, ring_contains};
-use itags::problem::robocup::{self, RobocupError, RobocupMap};
+use itags::world::robocup::{self, RobocupError, RobocupMap};
 
 /// Ids of the elements opened by `tag` (`<rcr:road `, ...), in file order.
 fn scan_ids(text: &str, tag: &str) -> Vec<String> {

@@ -10,11 +10,12 @@ use common::grid;
 use itags::domain::indoor::{IndoorMap, indoor, pgm_bytes, write_ros_map, yaml_text};
 use itags::geometry::{Point, check_ring, polyline_length, ring_contains, signed_area};
 use itags::motion::{Motion, PlannerKind};
-use itags::problem::ros::{
+use itags::problem::{Problem, SpeciesId};
+use itags::world::Map;
+use itags::world::ros::{
     self, CellState, MapMode, MapYaml, OccupancyGrid, UnknownCells, decode_image, grid as to_grid,
     read_yaml,
 };
-use itags::problem::{Map, Problem, SpeciesId};
 use rand::{Rng, SeedableRng};
 
 /// A fresh folder for one test's files.

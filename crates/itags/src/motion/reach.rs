@@ -11,19 +11,18 @@
 
 use std::collections::{HashMap, VecDeque};
 
-use super::load::Load;
+use super::Motion;
 use crate::geometry::num;
-use crate::motion::Motion;
 use crate::problem::traits::{TRAIT_TOLERANCE, brought, unmet};
 use crate::problem::{PlannerKind, PointId, Problem, RobotId, SpeciesId};
 use crate::stop::Deadline;
 
 /// What the run was doing when the deadline ended it, for its reason.
-pub(super) const PHASE: &str = "while checking which robots can reach each task";
+pub(crate) const PHASE: &str = "while checking which robots can reach each task";
 
 /// Why the check gives no sets.
 #[derive(Clone, Debug, PartialEq)]
-pub(super) enum Unreached {
+pub(crate) enum Unreached {
     /// A task that no allocation can satisfy, in words.
     Infeasible(String),
     /// The deadline passed (time limit or cancel) before the check ended.
@@ -31,17 +30,17 @@ pub(super) enum Unreached {
 }
 
 /// The robots that can do each task, when the planner makes that exact.
-pub(super) struct Reach {
+pub(crate) struct Reach {
     /// By task: the robots that can do it, in id order; None for every
     /// task when the planner may miss a path that exists (lazy PRM), so
     /// that a robot it could not reach directly may still get there by
     /// way of other tasks.
-    pub(super) able: Option<Vec<Vec<RobotId>>>,
+    pub(crate) able: Option<Vec<Vec<RobotId>>>,
 }
 
 impl Reach {
     /// Whether `robot` can do `task` in some schedule.
-    pub(super) fn can(&self, task: usize, robot: RobotId) -> bool {
+    pub(crate) fn can(&self, task: usize, robot: RobotId) -> bool {
         self.able
             .as_ref()
             .is_none_or(|able| able[task].binary_search(&robot).is_ok())
@@ -55,7 +54,7 @@ impl Reach {
     /// share comes within rounding of deciding it; for the rest the total
     /// less its share decides (the slack is far above the rounding of
     /// either sum), so the sets are those of the plain definition.
-    pub(super) fn essential(
+    pub(crate) fn essential(
         &self,
         problem: &Problem,
         deadline: &Deadline,
@@ -102,22 +101,16 @@ impl Reach {
     }
 }
 
-/// The reachability check, then the robots' unavoidable work: everything
-/// the search needs before its root, within `deadline`.
-pub(super) fn prepare(
-    problem: &Problem,
-    motion: &Motion,
-    planner: PlannerKind,
-    deadline: &Deadline,
-) -> Result<(Reach, Load), Unreached> {
-    if !motion.prepare(&|| deadline.passed()) {
-        return Err(Unreached::Stopped);
+/// The first task that no allocation can satisfy, in words, or None: the
+/// check every search makes before it starts (the robots that can reach a
+/// task, on a planner that finds a path whenever there is one, must bring
+/// what it requires). Generators use it to leave out hopeless problems.
+pub fn unreachable(problem: &Problem, motion: &Motion) -> Option<String> {
+    let never = crate::stop::Deadline::default();
+    match reachability(problem, motion, PlannerKind::Visibility, &never) {
+        Err(Unreached::Infeasible(reason)) => Some(reason),
+        Ok(_) | Err(Unreached::Stopped) => None,
     }
-    let reach = reachability(problem, motion, planner, deadline)?;
-    let essential = reach
-        .essential(problem, deadline)
-        .ok_or(Unreached::Stopped)?;
-    Ok((reach, Load::new(problem, essential)))
 }
 
 /// The robots that can do each task, or the first task that no allocation
@@ -140,7 +133,7 @@ pub(super) fn prepare(
 /// and transitive: the points are sorted into [`Parts`] and a robot can do
 /// a task when its start, the `from` and the `to` share one. The sets are
 /// the same as from a query per robot and task.
-pub(super) fn reachability(
+pub(crate) fn reachability(
     problem: &Problem,
     motion: &Motion,
     planner: PlannerKind,
@@ -603,7 +596,7 @@ mod tests {
         ] {
             let motion = Motion::new(&problem, planner, 0);
             for deadline in [&cancelled, &past] {
-                let stopped = prepare(&problem, &motion, planner, deadline).err();
+                let stopped = reachability(&problem, &motion, planner, deadline).err();
                 assert_eq!(stopped, Some(Unreached::Stopped), "{planner:?}");
             }
             let reach = reachability(&problem, &motion, planner, &Deadline::default());

@@ -1,6 +1,8 @@
 //! The map: a map file or inline bounds, obstacles and regions; points
 //! checked against it; why a robot cannot stand somewhere.
 
+pub(super) mod rosmap;
+
 use std::path::{Path, PathBuf};
 
 use super::names::Names;
@@ -9,9 +11,7 @@ use crate::geometry::{Point, Rect, num};
 use crate::names::UnknownName;
 use crate::problem::diagnostic::{Diagnostic, JsonPath, closest};
 use crate::problem::file::{BoundsSpec, MapObject, MapSpec};
-use crate::problem::{
-    Blocked, Map, MapFileFormat, MapSource, Obstacle, PolygonMap, Region, SpaceId,
-};
+use crate::world::{Blocked, Map, MapFileFormat, MapSource, Obstacle, PolygonMap, Region, SpaceId};
 
 /// What the map step found.
 #[derive(Default)]
@@ -24,7 +24,7 @@ pub(super) struct MapOutcome {
     /// Places that a map file defines.
     pub(super) places: Vec<(String, Point)>,
     /// A ROS map's cells, to say which keep a robot from a point.
-    pub(super) grid: Option<super::rosmap::GridCells>,
+    pub(super) grid: Option<rosmap::GridCells>,
 }
 
 impl MapOutcome {
@@ -110,7 +110,7 @@ pub(super) fn map(c: &mut Checker, spec: &MapSpec, base: Option<&Path>) -> MapOu
         MapSpec::Object(o) => o,
     };
     if let Some(ros) = &o.ros {
-        return super::rosmap::ros_map(c, o, ros, base);
+        return rosmap::ros_map(c, o, ros, base);
     }
     for (key, given) in [
         ("blocks", o.blocks.is_some()),
@@ -141,7 +141,7 @@ fn map_file(c: &mut Checker, o: &MapObject, file: &str, base: Option<&Path>) -> 
         return MapOutcome::default();
     };
     let loaded = match format {
-        MapFileFormat::RobocupGml => crate::problem::robocup::load(&resolved, scale),
+        MapFileFormat::RobocupGml => crate::world::robocup::load(&resolved, scale),
     };
     let m = match loaded {
         Ok(m) => m,
@@ -461,7 +461,7 @@ pub(super) fn spaces_list(
 /// says, in words; on a ROS map (`grid`), which cells keep it away.
 pub(super) fn blocked_reason(
     map: &PolygonMap,
-    grid: Option<&super::rosmap::GridCells>,
+    grid: Option<&rosmap::GridCells>,
     b: Blocked,
     p: Point,
     radius: f64,

@@ -3,7 +3,7 @@
 //! [`MapYaml`] with errors that name the file, the line and the fix.
 
 use super::{MapConvention, MapMode, MapYaml, RosMapError, format_error};
-use crate::problem::diagnostic::edit_distance;
+use crate::names::edit_distance;
 
 /// A value of the flat YAML `map_server` files use: a scalar (quotes
 /// removed) or a flow list of scalars.

@@ -4,17 +4,17 @@
 
 use std::path::{Path, PathBuf};
 
-use super::map::{MapOutcome, spaces_list, too_far};
-use super::{Checker, root};
-use crate::UnknownName;
+use super::{MapOutcome, spaces_list, too_far};
 use crate::geometry::Point;
+use crate::names::UnknownName;
 use crate::problem::diagnostic::Diagnostic;
 use crate::problem::file::MapObject;
-use crate::problem::ros::{self, CellState, MapConvention, OccupancyGrid, UnknownCells};
-use crate::problem::{Map, MapSource, Obstacle, PolygonMap, SpaceId};
+use crate::problem::validate::{Checker, root};
+use crate::world::ros::{self, CellState, MapConvention, OccupancyGrid, UnknownCells};
+use crate::world::{Map, MapSource, Obstacle, PolygonMap, SpaceId};
 
 /// A ROS map's cells, kept during validation to name what blocks a point.
-pub(super) struct GridCells {
+pub(in crate::problem::validate) struct GridCells {
     /// The map's YAML file as the problem names it.
     file: String,
     grid: OccupancyGrid,
@@ -41,7 +41,7 @@ impl GridCells {
 
     /// Why a robot of `radius` cannot stand at `p` on this map, in words:
     /// the cell it is in, or the nearest blocked cell.
-    pub(super) fn reason(&self, p: Point, radius: f64) -> String {
+    pub(in crate::problem::validate) fn reason(&self, p: Point, radius: f64) -> String {
         let g = &self.grid;
         if let Some((column, row)) = g.cell_at(p) {
             let state = g.state(column, row);
@@ -188,7 +188,7 @@ fn ros_options(
 
 /// A ROS map: read, and its blocked cells as obstacles of the spaces they
 /// block (`blocks`, default every space).
-pub(super) fn ros_map(
+pub(in crate::problem::validate) fn ros_map(
     c: &mut Checker,
     o: &MapObject,
     file: &str,
