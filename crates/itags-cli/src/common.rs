@@ -103,14 +103,6 @@ pub fn fail(msg: String) -> ExitCode {
     ExitCode::from(EXIT_INVALID)
 }
 
-/// `path` made absolute (for scripts that run elsewhere), as text.
-pub fn absolute(path: &std::path::Path) -> String {
-    std::path::absolute(path)
-        .unwrap_or_else(|_| path.to_path_buf())
-        .display()
-        .to_string()
-}
-
 /// The flag of a library choice: `time_limit` is `--time-limit`.
 pub fn flag(choice: &str) -> String {
     format!("--{}", choice.replace('_', "-"))

@@ -3,92 +3,47 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use itags::experiment::{RunLimits, Suite};
+use itags::experiment::{Cluster, Config, Differs, Plan, PlanError, SharedWarning, run};
 
 use crate::common::*;
 
-#[allow(clippy::too_many_arguments)]
-pub fn experiment(
-    suite: Suite,
-    dir: &std::path::Path,
-    out: &std::path::Path,
-    extra: &[String],
-    limits: RunLimits,
-    jobs: usize,
-    seed: u64,
-    shard: Option<(usize, usize)>,
-    progress: std::time::Duration,
-    cluster: Option<Cluster>,
-) -> ExitCode {
-    use itags::experiment::{Config, Prior, run};
-    use rayon::prelude::*;
-    let mut configs = suite.configs();
-    for c in extra {
-        match Config::parse(c) {
-            Ok(c) => configs.push(c),
-            Err(e) => return usage(&e.to_string()),
+/// How `itags experiment` runs its plan: where the results go, how often it
+/// says how far it is, and, with `--slurm`, the job array it writes instead.
+pub struct Running {
+    /// The results file.
+    pub out: PathBuf,
+    /// Seconds between progress lines where no bar can be drawn.
+    pub progress: std::time::Duration,
+    /// `--slurm`: the job array's folder and cut.
+    pub cluster: Option<Cluster>,
+    /// `--max-file-size`, passed on to the shards.
+    pub max_file_size: u64,
+}
+
+pub fn experiment(plan: Result<(Plan, Vec<SharedWarning>), PlanError>, how: &Running) -> ExitCode {
+    let out = how.out.as_path();
+    let plan = match plan {
+        Ok((plan, warnings)) => {
+            for w in &warnings {
+                let others = match w.files {
+                    1 => String::new(),
+                    n => format!(" (and {} more files)", n - 1),
+                };
+                say!("{}{others}: {}", w.first.display(), w.text);
+            }
+            plan
         }
-    }
-    if configs.is_empty() {
-        return usage("no configuration: give a suite or --config");
-    }
-    let mut files: Vec<PathBuf> = match std::fs::read_dir(dir) {
-        Ok(entries) => entries
-            .filter_map(|e| e.ok().map(|e| e.path()))
-            .filter(|p| p.extension().is_some_and(|x| x == "json"))
-            .collect(),
-        Err(e) => return fail(format!("cannot read {}: {e}", dir.display())),
+        Err(PlanError::NoConfiguration) => {
+            return usage("no configuration: give a suite or --config");
+        }
+        Err(PlanError::Invalid { file, report }) => {
+            say_raw!("{}", report.render(Some(&file.display().to_string())));
+            return fail(format!("{} is not a valid problem", file.display()));
+        }
+        Err(e) => return fail(e.to_string()),
     };
-    files.sort();
-    if files.is_empty() {
-        return fail(format!("no problem files (*.json) in {}", dir.display()));
-    }
-    let mut problems = Vec::new();
-    // A warning that many problems share (a generator's unused trait) is
-    // said once, with how many files have it.
-    let mut warned: Vec<(String, String, usize)> = Vec::new();
-    for f in &files {
-        match itags::problem::Problem::load(f) {
-            Ok((p, warnings)) => {
-                for w in &warnings {
-                    let text = w.to_string();
-                    match warned.iter_mut().find(|(t, _, _)| *t == text) {
-                        Some(seen) => seen.2 += 1,
-                        None => warned.push((text, f.display().to_string(), 1)),
-                    }
-                }
-                problems.push((
-                    f.file_stem()
-                        .unwrap_or_default()
-                        .to_string_lossy()
-                        .to_string(),
-                    p,
-                ));
-            }
-            Err(report) => {
-                say_raw!("{}", report.render(Some(&f.display().to_string())));
-                return fail(format!("{} is not a valid problem", f.display()));
-            }
-        }
-    }
-    for (text, first, count) in &warned {
-        let others = match count {
-            1 => String::new(),
-            n => format!(" (and {} more files)", n - 1),
-        };
-        say!("{first}{others}: {text}");
-    }
-    // Every run in a fixed order, and its cost for sharding: its
-    // problem's size.
-    let all: Vec<(usize, &Config)> = (0..problems.len())
-        .flat_map(|i| configs.iter().map(move |c| (i, c)))
-        .collect();
-    let costs: Vec<f64> = all
-        .iter()
-        .map(|&(i, _)| (problems[i].1.robots().len() * problems[i].1.tasks().len()) as f64)
-        .collect();
-    if let Some(cluster) = cluster {
-        return write_slurm(&cluster, suite, &costs, out, &limits, jobs);
+    if let Some(cluster) = &how.cluster {
+        return write_slurm(&plan, cluster, out, (how.progress, how.max_file_size));
     }
     let records = match resume(out) {
         Ok(r) => r,
@@ -96,55 +51,45 @@ pub fn experiment(
     };
     // A run is skipped when the file has it with the same options; one with
     // other options is not silently mixed in.
-    let mut runs: Vec<(usize, &Config)> = Vec::new();
-    let mut differ: Vec<String> = Vec::new();
-    let mut done = 0;
-    // The record of each run, the first where there are several.
-    let recorded: std::collections::HashMap<(&str, &str), &itags::experiment::Record> = records
-        .iter()
-        .rev()
-        .map(|r| ((r.problem.as_str(), r.config.as_str()), r))
-        .collect();
-    // This shard's share of the runs.
-    let mine: Vec<bool> = match shard {
-        None => vec![true; all.len()],
-        Some((k, n)) => itags::experiment::shards(&costs, n)
-            .into_iter()
-            .map(|s| s == k)
-            .collect(),
-    };
-    for (&(i, c), _) in all.iter().zip(&mine).filter(|&(_, &m)| m) {
-        let (name, problem) = &problems[i];
-        let options = itags::experiment::solve_options(problem, c, limits, seed);
-        let recorded = recorded.get(&(name.as_str(), c.name.as_str())).copied();
-        match itags::experiment::prior(recorded, &options) {
-            Prior::New => runs.push((i, c)),
-            Prior::Done => done += 1,
-            Prior::Differs(what) => differ.push(format!("{name} {}: {}", c.name, what.join(", "))),
+    let todo = match plan.todo(&records) {
+        Ok(todo) => todo,
+        Err(Differs(differ)) => {
+            return usage(&format!(
+                "{} runs in {} ran with other options ({}{}); write to another results file (-o), \
+                 or remove those records to run them again",
+                differ.len(),
+                out.display(),
+                differ[0],
+                if differ.len() > 1 { ", ..." } else { "" }
+            ));
         }
-    }
-    if let Some(first) = differ.first() {
-        return usage(&format!(
-            "{} runs in {} ran with other options ({first}{}); write to another results file (-o), \
-             or remove those records to run them again",
-            differ.len(),
-            out.display(),
-            if differ.len() > 1 { ", ..." } else { "" }
-        ));
-    }
+    };
     say!(
         "{} problems x {} configurations{}: {} runs to do, {} already in {}",
-        problems.len(),
-        configs.len(),
-        shard.map_or(String::new(), |(k, n)| format!(
+        plan.problems.len(),
+        plan.configs.len(),
+        plan.shard.map_or(String::new(), |(k, n)| format!(
             ", shard {} of {n} ({} runs)",
             k + 1,
-            mine.iter().filter(|&&m| m).count()
+            todo.share
         )),
-        runs.len(),
-        done,
+        todo.runs.len(),
+        todo.done,
         out.display()
     );
+    run_all(&plan, &todo.runs, out, how.progress)
+}
+
+/// Carries out `runs` of `plan` on a pool of `plan.jobs` threads, each
+/// record appended whole to `out`; a bar on a terminal, progress lines
+/// elsewhere; on a signal, says how many were saved and exits 130.
+fn run_all(
+    plan: &Plan,
+    runs: &[(usize, &Config)],
+    out: &std::path::Path,
+    progress: std::time::Duration,
+) -> ExitCode {
+    use rayon::prelude::*;
     let file = match std::fs::OpenOptions::new()
         .create(true)
         .append(true)
@@ -164,7 +109,7 @@ pub fn experiment(
         say!("interrupted: {done} of {total} runs saved in {name}; the same command resumes");
         std::process::exit(130);
     });
-    let jobs = capped_jobs(jobs, total);
+    let jobs = capped_jobs(plan.jobs, total);
     let clock = std::time::Instant::now();
     let pool = match rayon::ThreadPoolBuilder::new().num_threads(jobs).build() {
         Ok(p) => p,
@@ -185,8 +130,8 @@ pub fn experiment(
         let failed = pool.install(|| {
             runs.par_iter()
                 .filter_map(|&(i, config)| {
-                    let (name, problem) = &problems[i];
-                    let record = run(name, problem, config, limits, seed);
+                    let (name, problem) = &plan.problems[i];
+                    let record = run(name, problem, config, plan.limits, plan.seed);
                     let written = {
                         let mut f = file.lock().expect("writers never panic");
                         // Counted under the lock, so that an interrupt
@@ -234,49 +179,19 @@ fn capped_jobs(jobs: usize, runs: usize) -> usize {
     capped
 }
 
-/// Where and how `--slurm` writes its job array.
-pub struct Cluster {
-    /// The folder of the scripts, results and logs.
-    pub dir: PathBuf,
-    /// Array tasks.
-    pub shards: usize,
-    /// Array tasks at once.
-    pub max_running: usize,
-    /// What every shard is given (suite, problems, options).
-    pub arguments: Vec<String>,
-}
-
-/// Writes the Slurm scripts of an experiment whose runs cost `costs` (see
-/// [`itags::experiment::shards`]) and says how to submit them.
+/// Writes the Slurm scripts of `plan` on `cluster` and says how to submit
+/// them.
 fn write_slurm(
+    plan: &Plan,
     cluster: &Cluster,
-    suite: Suite,
-    costs: &[f64],
     out: &std::path::Path,
-    limits: &RunLimits,
-    jobs: usize,
+    passed_on: (std::time::Duration, u64),
 ) -> ExitCode {
-    let shards = cluster.shards.min(costs.len().max(1));
-    let mut per_shard = vec![0usize; shards];
-    for s in itags::experiment::shards(costs, shards) {
-        per_shard[s] += 1;
-    }
     let itags = std::env::current_exe()
         .map(|p| p.display().to_string())
         .unwrap_or_else(|_| "itags".to_string());
-    let plan = itags::experiment::SlurmPlan {
-        itags,
-        arguments: cluster.arguments.clone(),
-        dir: absolute(&cluster.dir),
-        output: absolute(out),
-        name: format!("itags-{suite}"),
-        shards,
-        max_running: cluster.max_running.min(shards),
-        runs_per_shard: per_shard.iter().copied().max().unwrap_or(0),
-        time_limit: limits.time,
-        memory_limit: limits.memory.unwrap_or(2 << 30),
-        jobs,
-    };
+    let slurm = plan.slurm(cluster, itags, out, passed_on);
+    let shards = slurm.shards;
     for sub in ["results", "logs"] {
         if let Err(e) = std::fs::create_dir_all(cluster.dir.join(sub)) {
             return fail(format!(
@@ -285,7 +200,7 @@ fn write_slurm(
             ));
         }
     }
-    for (name, text) in plan.scripts() {
+    for (name, text) in slurm.scripts() {
         let path = cluster.dir.join(name);
         if let Err(e) = write_file(&path, text.as_bytes()) {
             return fail(e);
@@ -300,10 +215,10 @@ fn write_slurm(
         "wrote a Slurm job array to {}: {shards} shards of at most {} runs ({} runs in all), \
          each asking for {} s and {} MiB; submit it with {}/submit.sh",
         cluster.dir.display(),
-        plan.runs_per_shard,
-        costs.len(),
-        plan.task_time().as_secs(),
-        plan.task_memory_mib(),
+        slurm.runs_per_shard,
+        plan.runs().len(),
+        slurm.task_time().as_secs(),
+        slurm.task_memory_mib(),
         cluster.dir.display()
     );
     ExitCode::from(EXIT_OK)

@@ -451,80 +451,8 @@ fn main() -> ExitCode {
             action: Some(ExperimentAction::Merge { files, output }),
             ..
         } => experiment::merge(&files, &output),
-        Command::Experiment {
-            action: None,
-            suite: Some(suite),
-            problems: Some(problems),
-            output: Some(output),
-            config,
-            time_limit,
-            open_limit,
-            memory_limit,
-            jobs,
-            seed,
-            improve,
-            shard,
-            progress,
-            slurm,
-            shards,
-            max_running,
-        } => {
-            // What every shard of a cluster run is given again.
-            let mut arguments = vec![
-                suite.to_string(),
-                "--problems".to_string(),
-                common::absolute(&problems),
-            ];
-            for c in &config {
-                arguments.extend(["--config".to_string(), c.clone()]);
-            }
-            arguments.extend([
-                "--time-limit".to_string(),
-                time_limit.to_string(),
-                "--open-limit".to_string(),
-                open_limit.to_string(),
-                "--memory-limit".to_string(),
-                memory_limit.to_string(),
-                "--jobs".to_string(),
-                jobs.to_string(),
-                "--seed".to_string(),
-                seed.to_string(),
-                "--progress".to_string(),
-                progress.to_string(),
-            ]);
-            if let Some(i) = improve {
-                arguments.extend(["--improve".to_string(), i.to_string()]);
-            }
-            if max_file_size != itags::files::DEFAULT_MAX_FILE_SIZE {
-                arguments.extend(["--max-file-size".to_string(), max_file_size.to_string()]);
-            }
-            let cluster = slurm.map(|dir| experiment::Cluster {
-                dir,
-                shards,
-                max_running: max_running.unwrap_or(shards),
-                arguments,
-            });
-            experiment::experiment(
-                suite,
-                &problems,
-                &output,
-                &config,
-                RunLimits {
-                    time: std::time::Duration::from_secs_f64(time_limit),
-                    open: open_limit,
-                    memory: Some(memory_limit),
-                    improve: improve.map(std::time::Duration::from_secs_f64),
-                },
-                jobs,
-                seed,
-                shard,
-                std::time::Duration::from_secs_f64(progress),
-                cluster,
-            )
-        }
-        // clap asks for these; this is only what a missing one would say.
-        Command::Experiment { .. } => {
-            common::usage("experiment needs a suite, --problems DIR and -o FILE")
+        command @ Command::Experiment { action: None, .. } => {
+            run_experiment(command, max_file_size)
         }
         Command::Generate(args) => generate::generate(&args),
         Command::Import {
@@ -541,4 +469,56 @@ fn main() -> ExitCode {
         ),
         Command::Solve(args) => solve::solve(&args),
     }
+}
+
+/// `itags experiment` with a suite: its plan from the flags, then the runs
+/// (or the Slurm scripts).
+fn run_experiment(command: Command, max_file_size: u64) -> ExitCode {
+    let Command::Experiment {
+        action: None,
+        suite: Some(suite),
+        problems: Some(problems),
+        output: Some(output),
+        config,
+        time_limit,
+        open_limit,
+        memory_limit,
+        jobs,
+        seed,
+        improve,
+        shard,
+        progress,
+        slurm,
+        shards,
+        max_running,
+    } = command
+    else {
+        // clap asks for these; this is only what a missing one would say.
+        return common::usage("experiment needs a suite, --problems DIR and -o FILE");
+    };
+    let mut extra = Vec::new();
+    for c in &config {
+        match itags::experiment::Config::parse(c) {
+            Ok(c) => extra.push(c),
+            Err(e) => return common::usage(&e.to_string()),
+        }
+    }
+    let limits = RunLimits {
+        time: std::time::Duration::from_secs_f64(time_limit),
+        open: open_limit,
+        memory: Some(memory_limit),
+        improve: improve.map(std::time::Duration::from_secs_f64),
+    };
+    let plan = itags::experiment::Plan::new(suite, extra, &problems, (limits, seed, jobs), shard);
+    let how = experiment::Running {
+        out: output,
+        progress: std::time::Duration::from_secs_f64(progress),
+        cluster: slurm.map(|dir| itags::experiment::Cluster {
+            dir,
+            shards,
+            max_running: max_running.unwrap_or(shards),
+        }),
+        max_file_size,
+    };
+    experiment::experiment(plan, &how)
 }

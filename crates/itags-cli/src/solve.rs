@@ -52,6 +52,26 @@ pub fn solve(args: &SolveArgs) -> ExitCode {
         spinner.tick();
     });
     spinner.finish_and_clear();
+    summarise(&outcome, &problem, algorithm);
+    if cancel.is_cancelled() {
+        return interrupted(&outcome, args.output.as_deref());
+    }
+    if let Err(e) = write_output(&to_pretty_json(&outcome.solution), args.output.as_deref()) {
+        return e.exit();
+    }
+    ExitCode::from(match outcome.status {
+        Status::Solved => EXIT_OK,
+        Status::Infeasible => EXIT_INVALID,
+        Status::Limit => EXIT_LIMIT,
+        Status::Incomplete => EXIT_INCOMPLETE,
+    })
+}
+
+/// Says on standard error how the run ended: the makespan, the bound and
+/// the gap, the allocation, or why there is none; then the time and the
+/// search's counts.
+fn summarise(outcome: &itags::Outcome, problem: &itags::Problem, algorithm: itags::Algorithm) {
+    use itags::solve::Status;
     let s = &outcome.stats;
     match outcome.status {
         Status::Solved => {
@@ -124,18 +144,6 @@ pub fn solve(args: &SolveArgs) -> ExitCode {
             s.pruned_motion
         );
     }
-    if cancel.is_cancelled() {
-        return interrupted(&outcome, args.output.as_deref());
-    }
-    if let Err(e) = write_output(&to_pretty_json(&outcome.solution), args.output.as_deref()) {
-        return e.exit();
-    }
-    ExitCode::from(match outcome.status {
-        Status::Solved => EXIT_OK,
-        Status::Infeasible => EXIT_INVALID,
-        Status::Limit => EXIT_LIMIT,
-        Status::Incomplete => EXIT_INCOMPLETE,
-    })
 }
 
 /// A run a signal stopped: its best solution written (status `solved`,

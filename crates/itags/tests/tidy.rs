@@ -297,8 +297,15 @@ fn long_functions(text: &str) -> Vec<(String, usize, usize)> {
 
 #[test]
 fn files_and_functions_are_short_enough_to_read() {
+    // The library's sources and every other crate's: one rule for all.
     let mut files = Vec::new();
-    sources(&src(), &mut files);
+    let crates = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    for entry in std::fs::read_dir(&crates).unwrap() {
+        let dir = entry.unwrap().path().join("src");
+        if dir.is_dir() {
+            sources(&dir, &mut files);
+        }
+    }
     files.sort();
     let mut errors = Vec::new();
     for file in &files {

@@ -17,11 +17,13 @@ use crate::names::{UnknownName, unknown};
 use crate::problem::Problem;
 use crate::solve::{Algorithm, SolveOptions, Solver};
 
+mod plan;
 mod record;
 mod report;
 mod shard;
 mod slurm;
 
+pub use plan::{Cluster, Differs, Plan, PlanError, SharedWarning, Todo};
 pub use record::{Damaged, Prior, Record, Results, RunOptions, merge, prior, read_results};
 pub use report::{Figure, figures, report};
 pub use shard::{parse_shard, shards};
@@ -49,6 +51,25 @@ impl Config {
             name,
             algorithm,
             alpha,
+        }
+    }
+
+    /// The text [`Config::parse`] reads back as this configuration:
+    /// `itags:0.25`, `cfla2` (with its alpha when not the default 0.5).
+    ///
+    /// ```
+    /// use itags::experiment::Config;
+    /// for text in ["itags:0.25", "itags:1", "cfla2", "sequential:0.3"] {
+    ///     let c = Config::parse(text).unwrap();
+    ///     assert_eq!(c.text(), text);
+    ///     assert_eq!(Config::parse(&c.text()).unwrap(), c);
+    /// }
+    /// ```
+    pub fn text(&self) -> String {
+        match self.algorithm {
+            Algorithm::Itags => format!("itags:{}", self.alpha),
+            a if self.alpha == 0.5 => a.name().to_string(),
+            a => format!("{}:{}", a.name(), self.alpha),
         }
     }
 
