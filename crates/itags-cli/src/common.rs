@@ -155,7 +155,9 @@ pub fn positive_seconds(text: &str) -> Result<f64, String> {
             itags::problem::ranges::num(itags::problem::ranges::SECONDS)
         )
     })?;
-    itags::problem::ranges::positive_seconds(parsed).map(|_| parsed)
+    itags::problem::ranges::solver_seconds(parsed)
+        .map(|_| parsed)
+        .map_err(|e| e.to_string())
 }
 
 /// Seconds per baseline step, within `ranges::STEP` (a clap value parser).
@@ -163,7 +165,7 @@ pub fn step(text: &str) -> Result<f64, String> {
     let parsed = text
         .parse::<f64>()
         .map_err(|_| format!("{text:?} is not a number of seconds"))?;
-    itags::problem::ranges::step(parsed)
+    itags::problem::ranges::step(parsed).map_err(|e| e.to_string())
 }
 
 /// `N` or `LO..HI` (inclusive).

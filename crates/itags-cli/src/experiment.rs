@@ -268,7 +268,7 @@ fn read_all(files: &[PathBuf]) -> Result<itags::experiment::Results, String> {
         .iter()
         .map(|(n, t)| (n.as_str(), t.as_str()))
         .collect();
-    let read = itags::experiment::merge(&named)?;
+    let read = itags::experiment::merge(&named).map_err(|e| e.to_string())?;
     warn_damaged(&read.damaged);
     Ok(read)
 }

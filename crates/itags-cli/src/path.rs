@@ -22,7 +22,7 @@ pub fn path(
     };
     let sid = match problem.species_named(species) {
         Ok(s) => s,
-        Err(e) => return usage(&e),
+        Err(e) => return usage(&e.to_string()),
     };
     let point = |text: &str| -> Result<Point, String> {
         if let Some(p) = problem.place_point(text) {

@@ -26,9 +26,9 @@ pub fn solve(args: &SolveArgs) -> ExitCode {
         seed: args.seed,
         dive: args.no_dive.then_some(false),
     };
-    let mut options = match choices.options(&problem, flag) {
+    let mut options = match choices.options(&problem) {
         Ok(o) => o,
-        Err(e) => return usage(&e),
+        Err(e) => return usage(&e.spelled(flag)),
     };
     // SIGINT or SIGTERM stops the run, which then writes what it has.
     let cancel = itags::Cancel::new();

@@ -98,8 +98,8 @@ fn solve<'py>(
     };
     let problem = input::problem_warned(py, &source(problem, "problem")?)?;
     let mut options = choices
-        .options(&problem, str::to_string)
-        .map_err(PyValueError::new_err)?;
+        .options(&problem)
+        .map_err(|e| PyValueError::new_err(e.to_string()))?;
     let cancel = Cancel::new();
     options.cancel = Some(cancel.clone());
     let callback = progress.map(Bound::unbind);
@@ -266,7 +266,7 @@ fn path<'py>(
     let problem = input::problem_warned(py, &source(problem, "problem")?)?;
     let sid = problem
         .species_named(species)
-        .map_err(PyValueError::new_err)?;
+        .map_err(|e| PyValueError::new_err(e.to_string()))?;
     let ends = (point(&problem, start)?, point(&problem, goal)?);
     let choice = problem.solver_options().motion(
         named::<PlannerKind>(planner, "planner")?,
@@ -480,7 +480,7 @@ fn run_config<'py>(
         Config::parse(config).map_err(|e| PyValueError::new_err(format!("config: {e}")))?;
     let seconds = |what: &str, v: Option<f64>| {
         v.map(|v| {
-            itags::problem::ranges::positive_seconds(v)
+            itags::problem::ranges::solver_seconds(v)
                 .map_err(|e| PyValueError::new_err(format!("{what}: {e}")))
         })
         .transpose()

@@ -305,41 +305,67 @@ pub struct Choices {
     pub dive: Option<bool>,
 }
 
+/// A choice out of its range: which one, by its name here (`time_limit`,
+/// the Python keyword; the command line spells it `--time-limit`), and why.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("{choice}: {why}")]
+pub struct ChoiceError {
+    /// The [`Choices`] field.
+    pub choice: &'static str,
+    /// Why its value is refused.
+    pub why: ChoiceRange,
+}
+
+/// Why a choice's value is refused.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum ChoiceRange {
+    /// A time or step outside its range.
+    #[error(transparent)]
+    Range(#[from] crate::problem::ranges::RangeError),
+    /// A share outside [0, 1].
+    #[error("{0} is not a share between 0 and 1")]
+    Share(f64),
+    /// A count below 1.
+    #[error("{0} is not a whole number of at least 1")]
+    Count(u64),
+}
+
+impl ChoiceError {
+    /// The error with the choice named in `name`'s words (`--time-limit`).
+    pub fn spelled(&self, name: impl Fn(&str) -> String) -> String {
+        format!("{}: {}", name(self.choice), self.why)
+    }
+}
+
 impl Choices {
-    /// The options of a run of `problem`. A value out of range is an error
-    /// that names the choice in `name`'s words (`name("time_limit")`, say
-    /// `"--time-limit"` for the command line), e.g. `time_limit: -5 is not a
-    /// number of seconds above 0 and at most 1000000000`.
-    pub fn options(
-        &self,
-        problem: &Problem,
-        name: impl Fn(&str) -> String,
-    ) -> Result<SolveOptions, String> {
-        let bad = |choice: &str, why: String| format!("{}: {why}", name(choice));
-        let seconds = |choice: &str, value: Option<f64>| {
+    /// The options of a run of `problem`; a value out of range is a
+    /// [`ChoiceError`], e.g. `time_limit: -5 is not a number of seconds
+    /// above 0 and at most 1000000000`.
+    pub fn options(&self, problem: &Problem) -> Result<SolveOptions, ChoiceError> {
+        let bad = |choice: &'static str, why: ChoiceRange| ChoiceError { choice, why };
+        let seconds = |choice: &'static str, value: Option<f64>| {
             value
-                .map(|v| crate::problem::ranges::positive_seconds(v).map_err(|e| bad(choice, e)))
+                .map(|v| {
+                    crate::problem::ranges::solver_seconds(v).map_err(|e| bad(choice, e.into()))
+                })
                 .transpose()
         };
         let mut options = SolveOptions::from_problem(problem);
         if let Some(a) = self.alpha {
             if !(0.0..=1.0).contains(&a) {
-                return Err(bad("alpha", format!("{a} is not a share between 0 and 1")));
+                return Err(bad("alpha", ChoiceRange::Share(a)));
             }
             options.alpha = a;
         }
         if self.node_limit == Some(0) {
-            return Err(bad(
-                "node_limit",
-                "0 is not a whole number of at least 1".into(),
-            ));
+            return Err(bad("node_limit", ChoiceRange::Count(0)));
         }
         options.algorithm = self.algorithm.unwrap_or(options.algorithm);
         options.planner = self.planner.unwrap_or(options.planner);
         options.time_limit = seconds("time_limit", self.time_limit)?.or(options.time_limit);
         options.improve = seconds("improve", self.improve)?.or(options.improve);
         if let Some(step) = self.step {
-            let step = crate::problem::ranges::step(step).map_err(|e| bad("step", e))?;
+            let step = crate::problem::ranges::step(step).map_err(|e| bad("step", e.into()))?;
             // Held to the nanosecond, as every solver time (and as before).
             options.baseline_step = Duration::from_secs_f64(step).as_secs_f64();
         }

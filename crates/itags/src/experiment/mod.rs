@@ -24,9 +24,11 @@ mod shard;
 mod slurm;
 
 pub use plan::{Cluster, Differs, Plan, PlanError, SharedWarning, Todo};
-pub use record::{Damaged, Prior, Record, Results, RunOptions, merge, prior, read_results};
+pub use record::{
+    Conflicts, Damaged, Prior, Record, Results, RunOptions, merge, prior, read_results,
+};
 pub use report::{Figure, figures, report};
-pub use shard::{parse_shard, shards};
+pub use shard::{ShardError, parse_shard, shards};
 pub use slurm::SlurmPlan;
 
 /// A named solver configuration.

@@ -252,9 +252,9 @@ pub fn read_results(name: &str, text: &str) -> Results {
 /// let a = format!("{line}\n");
 /// assert_eq!(merge(&[("a", &a), ("b", &a)]).unwrap().records.len(), 1);
 /// let other = a.replace(r#""seconds":1.0"#, r#""seconds":2.0"#);
-/// assert!(merge(&[("a", &a), ("b", &other)]).unwrap_err().contains("p c: a:1 and b:1 differ"));
+/// assert!(merge(&[("a", &a), ("b", &other)]).unwrap_err().to_string().contains("p c: a:1 and b:1 differ"));
 /// ```
-pub fn merge(files: &[(&str, &str)]) -> Result<Results, String> {
+pub fn merge(files: &[(&str, &str)]) -> Result<Results, Conflicts> {
     let mut out = Results {
         records: Vec::new(),
         lines: Vec::new(),
@@ -284,15 +284,17 @@ pub fn merge(files: &[(&str, &str)]) -> Result<Results, String> {
         }
         out.damaged.extend(read.damaged);
     }
-    match conflicts.first() {
-        None => Ok(out),
-        Some(first) => Err(format!(
-            "{} conflicting records ({first}{}); keep one of each",
-            conflicts.len(),
-            if conflicts.len() > 1 { ", ..." } else { "" }
-        )),
+    match conflicts.is_empty() {
+        true => Ok(out),
+        false => Err(Conflicts(conflicts)),
     }
 }
+
+/// Runs that several files record differently, one line each
+/// (`problem configuration: a:3 and b:7 differ`): a merge keeps none.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("{} conflicting records ({}{}); keep one of each", .0.len(), .0[0], if .0.len() > 1 { ", ..." } else { "" })]
+pub struct Conflicts(pub Vec<String>);
 
 #[cfg(test)]
 pub(crate) mod tests {

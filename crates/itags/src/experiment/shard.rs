@@ -33,7 +33,7 @@ pub fn shards(costs: &[f64], n: usize) -> Vec<usize> {
 /// assert_eq!(itags::experiment::parse_shard("2/3"), Ok((1, 3)));
 /// assert!(itags::experiment::parse_shard("4/3").is_err());
 /// ```
-pub fn parse_shard(text: &str) -> Result<(usize, usize), String> {
+pub fn parse_shard(text: &str) -> Result<(usize, usize), ShardError> {
     let parsed = text.split_once('/').and_then(|(k, n)| {
         Some((
             k.trim().parse::<usize>().ok()?,
@@ -42,11 +42,14 @@ pub fn parse_shard(text: &str) -> Result<(usize, usize), String> {
     });
     match parsed {
         Some((k, n)) if 1 <= k && k <= n => Ok((k - 1, n)),
-        _ => Err(format!(
-            "{text:?} is not K/N with 1 <= K <= N (shard K of N, e.g. 2/8)"
-        )),
+        _ => Err(ShardError(text.to_string())),
     }
 }
+
+/// A shard that is not `K/N` with 1 <= K <= N (the text given).
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("{0:?} is not K/N with 1 <= K <= N (shard K of N, e.g. 2/8)")]
+pub struct ShardError(pub String);
 
 #[cfg(test)]
 mod tests {

@@ -191,6 +191,16 @@ pub struct Place {
     pub from_map: bool,
 }
 
+/// A species name the problem does not have, with those it has.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("unknown species \"{given}\"; known species: {}", known.join(", "))]
+pub struct UnknownSpecies {
+    /// The name given.
+    pub given: String,
+    /// The problem's species, in its order.
+    pub known: Vec<String>,
+}
+
 /// A validated problem. Immutable; build one with [`Problem::parse`],
 /// [`Problem::load`] or [`Problem::from_file`].
 #[derive(Clone, Debug, PartialEq)]
@@ -355,16 +365,13 @@ impl Problem {
 
     /// The species of that name, or why there is none, naming the known
     /// ones (the words of `itags path` and `itags.path`).
-    pub fn species_named(&self, name: &str) -> Result<SpeciesId, String> {
+    pub fn species_named(&self, name: &str) -> Result<SpeciesId, UnknownSpecies> {
         match self.species.iter().position(|s| s.name == name) {
             Some(i) => Ok(SpeciesId::from(i)),
-            None => {
-                let known: Vec<&str> = self.species.iter().map(|s| s.name.as_str()).collect();
-                Err(format!(
-                    "unknown species \"{name}\"; known species: {}",
-                    known.join(", ")
-                ))
-            }
+            None => Err(UnknownSpecies {
+                given: name.to_string(),
+                known: self.species.iter().map(|s| s.name.clone()).collect(),
+            }),
         }
     }
 

@@ -26,31 +26,31 @@ pub const STEP: (f64, f64) = (1e-3, SECONDS);
 
 pub use crate::geometry::num;
 
+/// A solver time or step outside its range.
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+pub enum RangeError {
+    /// A baseline step outside [`STEP`].
+    #[error("{} is not a step between {} and {} seconds (a smaller step would round to zero)", num(*.0), num(STEP.0), num(STEP.1))]
+    Step(f64),
+    /// A solver time not above 0 or above [`SECONDS`].
+    #[error("{} is not a number of seconds above 0 and at most {}", num(*.0), num(SECONDS))]
+    Seconds(f64),
+}
+
 /// `v` seconds as a baseline step: within [`STEP`].
-pub fn step(v: f64) -> Result<f64, String> {
-    if v.is_finite() && (STEP.0..=STEP.1).contains(&v) {
-        Ok(v)
-    } else {
-        Err(format!(
-            "{} is not a step between {} and {} seconds (a smaller step would round to zero)",
-            num(v),
-            num(STEP.0),
-            num(STEP.1)
-        ))
+pub fn step(v: f64) -> Result<f64, RangeError> {
+    match v.is_finite() && (STEP.0..=STEP.1).contains(&v) {
+        true => Ok(v),
+        false => Err(RangeError::Step(v)),
     }
 }
 
 /// `v` seconds as a solver time (a time limit, an improvement budget):
 /// above 0 and at most [`SECONDS`].
-pub fn positive_seconds(v: f64) -> Result<std::time::Duration, String> {
-    if v.is_finite() && v > 0.0 && v <= SECONDS {
-        Ok(std::time::Duration::from_secs_f64(v))
-    } else {
-        Err(format!(
-            "{} is not a number of seconds above 0 and at most {}",
-            num(v),
-            num(SECONDS)
-        ))
+pub fn solver_seconds(v: f64) -> Result<std::time::Duration, RangeError> {
+    match v.is_finite() && v > 0.0 && v <= SECONDS {
+        true => Ok(std::time::Duration::from_secs_f64(v)),
+        false => Err(RangeError::Seconds(v)),
     }
 }
 
