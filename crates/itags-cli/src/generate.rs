@@ -96,8 +96,10 @@ fn generator(args: &GenerateArgs) -> Result<(Generator, &'static str), String> {
         precedence: args.precedence.map(count),
         return_depot: args.return_depot,
     };
-    let generator = Generator::new(args.domain, robots, tasks, map).with_options(&options, flag)?;
-    generator.check()?;
+    let generator = Generator::new(args.domain, robots, tasks, map)
+        .with_options(&options)
+        .map_err(|e| e.spelled(flag))?;
+    generator.check().map_err(|e| e.to_string())?;
     Ok((generator, cause))
 }
 

@@ -337,9 +337,11 @@ fn generate<'py>(
         return_depot,
     };
     let generator = Generator::new(domain, robots, tasks, map)
-        .with_options(&options, str::to_string)
-        .map_err(PyValueError::new_err)?;
-    generator.check().map_err(PyValueError::new_err)?;
+        .with_options(&options)
+        .map_err(|e| PyValueError::new_err(e.to_string()))?;
+    generator
+        .check()
+        .map_err(|e| PyValueError::new_err(e.to_string()))?;
     let count = whole(count, "count", 1)?.unwrap_or(1);
     let seed = whole(seed, "seed", 0)?.unwrap_or(0);
     let end = seed.checked_add(count).ok_or_else(|| {

@@ -116,6 +116,42 @@ fn solvable(file: &ProblemFile) -> bool {
     }
 }
 
+/// Why a generator cannot have its options, or cannot make solvable
+/// problems. Options are named by their [`DomainOptions`] field.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum GeneratorError {
+    /// An option of the mrta domain given for another.
+    #[error("{0} is for mrta only, not {1}")]
+    MrtaOnly(&'static str, Domain),
+    /// `roof_survivors` outside [0, 1].
+    #[error("roof_survivors: {0} is not a share between 0 and 1")]
+    Share(f64),
+    /// `roof_survivors` for a domain other than icra2021.
+    #[error("roof_survivors is for icra2021 only ({} {})", .0, if *.0 == Domain::Emergency { "has roof sites of its own" } else { "has no survivors" })]
+    RoofsIcra2021Only(Domain),
+    /// An icra2021 team smaller than its tasks need (the smallest size given).
+    #[error(
+        "icra2021 needs at least {} robots: its tasks need up to 4.9 payload, and the first two robots carry 7.5 together (5 when survivors are on roofs); the team size starts at {start}",
+        icra2021::MIN_ROBOTS,
+        start = .0
+    )]
+    TooFewRobots(usize),
+}
+
+impl GeneratorError {
+    /// The error with its option named in `name`'s words (`--return-depot`).
+    pub fn spelled(&self, name: impl Fn(&str) -> String) -> String {
+        let text = self.to_string();
+        match self {
+            GeneratorError::MrtaOnly(option, _) => text.replacen(option, &name(option), 1),
+            GeneratorError::Share(_) | GeneratorError::RoofsIcra2021Only(_) => {
+                text.replacen("roof_survivors", &name("roof_survivors"), 1)
+            }
+            GeneratorError::TooFewRobots(_) => text,
+        }
+    }
+}
+
 /// The options of one domain, as the flags of `itags generate` and the
 /// keywords of `itags.generate` give them; `None` (and `false`) keep the
 /// domain's default.
@@ -175,39 +211,34 @@ impl Generator {
     /// ```
     /// use itags::domain::{Domain, Generator, MapKind};
     /// let g = Generator::new(Domain::Icra2021, Some(1..=4), None, MapKind::Blocks);
-    /// assert!(g.check().unwrap_err().contains("at least 2 robots"));
+    /// assert!(g.check().unwrap_err().to_string().contains("at least 2 robots"));
     /// ```
-    pub fn check(&self) -> Result<(), String> {
+    pub fn check(&self) -> Result<(), GeneratorError> {
         match self {
-            Generator::Icra2021(g) if *g.robots.start() < icra2021::MIN_ROBOTS => Err(format!(
-                "icra2021 needs at least {} robots: its tasks need up to 4.9 payload, and the first two robots carry 7.5 together (5 when survivors are on roofs); the team size starts at {}",
-                icra2021::MIN_ROBOTS,
-                g.robots.start()
-            )),
+            Generator::Icra2021(g) if *g.robots.start() < icra2021::MIN_ROBOTS => {
+                Err(GeneratorError::TooFewRobots(*g.robots.start()))
+            }
             _ => Ok(()),
         }
     }
 
     /// This generator with the options of its domain set. An option given
-    /// for another domain is an error naming it in `name`'s words
-    /// (`name("return_depot")`, say `"--return-depot"` for the command
-    /// line), as is a share of roof survivors outside [0, 1].
+    /// for another domain is an error naming it (by its [`DomainOptions`]
+    /// field; [`GeneratorError::spelled`] names it a front end's way), as
+    /// is a share of roof survivors outside [0, 1].
     ///
     /// ```
     /// use itags::domain::{Domain, DomainOptions, Generator, MapKind};
     /// let g = Generator::new(Domain::Mrta, None, None, MapKind::Blocks);
     /// let o = DomainOptions { skills: Some(5), ..DomainOptions::default() };
-    /// let Generator::Mrta(m) = g.clone().with_options(&o, str::to_string).unwrap() else { panic!() };
+    /// let Generator::Mrta(m) = g.clone().with_options(&o).unwrap() else { panic!() };
     /// assert_eq!(m.skills, 5);
     /// let o = DomainOptions { roof_survivors: Some(0.5), ..DomainOptions::default() };
-    /// let e = g.with_options(&o, str::to_string).unwrap_err();
-    /// assert_eq!(e, "roof_survivors is for icra2021 only (mrta has no survivors)");
+    /// let e = g.with_options(&o).unwrap_err();
+    /// assert_eq!(e.to_string(), "roof_survivors is for icra2021 only (mrta has no survivors)");
+    /// assert_eq!(e.spelled(|o| format!("--{o}")), "--roof_survivors is for icra2021 only (mrta has no survivors)");
     /// ```
-    pub fn with_options(
-        self,
-        options: &DomainOptions,
-        name: impl Fn(&str) -> String,
-    ) -> Result<Generator, String> {
+    pub fn with_options(self, options: &DomainOptions) -> Result<Generator, GeneratorError> {
         let domain = self.domain();
         let mrta_only = [
             ("skills", options.skills.is_some()),
@@ -215,25 +246,19 @@ impl Generator {
             ("return_depot", options.return_depot),
         ];
         if domain != Domain::Mrta {
-            if let Some((option, _)) = mrta_only.iter().find(|(_, given)| *given) {
-                return Err(format!("{} is for mrta only, not {domain}", name(option)));
+            if let Some(&(option, _)) = mrta_only.iter().find(|(_, given)| *given) {
+                return Err(GeneratorError::MrtaOnly(option, domain));
             }
         }
-        let roof = name("roof_survivors");
         match (self, options.roof_survivors) {
-            (_, Some(share)) if !(0.0..=1.0).contains(&share) => {
-                Err(format!("{roof}: {share} is not a share between 0 and 1"))
-            }
+            (_, Some(share)) if !(0.0..=1.0).contains(&share) => Err(GeneratorError::Share(share)),
             (Generator::Icra2021(g), Some(share)) => Ok(Generator::Icra2021(icra2021::Icra2021 {
                 roof_survivors: share,
                 ..g
             })),
-            (Generator::Emergency(_), Some(_)) => Err(format!(
-                "{roof} is for icra2021 only ({domain} has roof sites of its own)"
-            )),
-            (Generator::Mrta(_), Some(_)) => Err(format!(
-                "{roof} is for icra2021 only ({domain} has no survivors)"
-            )),
+            (Generator::Emergency(_), Some(_)) | (Generator::Mrta(_), Some(_)) => {
+                Err(GeneratorError::RoofsIcra2021Only(domain))
+            }
             (Generator::Mrta(g), None) => Ok(Generator::Mrta(mrta::Mrta {
                 skills: options.skills.unwrap_or(g.skills),
                 precedence: options.precedence.unwrap_or(g.precedence),
