@@ -2,6 +2,9 @@
 //! rust-analyzer's `tidy`: the layers only look down, and files and
 //! functions stay short enough to read.
 
+#[path = "tidy/public_api.rs"]
+mod public_api;
+
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 
