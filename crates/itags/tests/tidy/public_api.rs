@@ -33,7 +33,7 @@ fn module_file(file: &Path, name: &str) -> Option<PathBuf> {
 }
 
 /// The first word after a keyword, up to a character that ends a name.
-fn name_after<'a>(rest: &'a str) -> &'a str {
+fn name_after(rest: &str) -> &str {
     let end = rest
         .find(|c: char| !(c.is_alphanumeric() || c == '_'))
         .unwrap_or(rest.len());
