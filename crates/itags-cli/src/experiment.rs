@@ -131,7 +131,7 @@ fn run_all(
             runs.par_iter()
                 .filter_map(|&(i, config)| {
                     let (name, problem) = &plan.problems[i];
-                    let record = run(name, problem, config, plan.limits, plan.seed);
+                    let record = run(name, problem, config, (plan.limits, plan.seed), None);
                     let written = {
                         let mut f = file.lock().expect("writers never panic");
                         // Counted under the lock, so that an interrupt

@@ -477,7 +477,7 @@ fn run_config<'py>(
     seed: Option<&Bound<'py, PyAny>>,
     name: Option<String>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    use itags::experiment::{Config, RunLimits, run_with};
+    use itags::experiment::{Config, RunLimits, run};
     let config =
         Config::parse(config).map_err(|e| PyValueError::new_err(format!("config: {e}")))?;
     let seconds = |what: &str, v: Option<f64>| {
@@ -508,7 +508,7 @@ fn run_config<'py>(
         py,
         || cancel.cancel(),
         || {
-            let r = run_with(
+            let r = run(
                 &name,
                 &problem,
                 &config,

@@ -408,8 +408,18 @@ pub fn search(
     search::run(problem, &motion, options, clock, progress)
 }
 
-/// The exact solver (`--algorithm exact`; see [`exact_with`]), with a
-/// motion layer of its own, as [`search`] has.
+/// The exact solver (`--algorithm exact`) on `problem`: a proven optimum
+/// for small problems (at most 20 robots and 64 tasks), starting from
+/// ITAGS's solution; at the time limit, the best found. With a motion layer
+/// of its own, as [`search`] has (`Solver::with_motion` takes the caller's).
+///
+/// ```
+/// use itags::allocate::{exact, SearchOptions};
+/// let (problem, _) = itags::Problem::load(std::path::Path::new("../../examples/tiny.json")).unwrap();
+/// let outcome = exact(&problem, &SearchOptions::default(), |_| {});
+/// assert!(outcome.stats.exact.unwrap().proven_optimal);
+/// assert_eq!(outcome.solution.makespan, Some(outcome.stats.lower_bound));
+/// ```
 pub fn exact(
     problem: &Problem,
     options: &SearchOptions,
@@ -420,21 +430,9 @@ pub fn exact(
     exact::run(problem, &motion, options, clock, progress)
 }
 
-/// The exact solver (`--algorithm exact`) on `problem` with `motion`: a
-/// proven optimum for small problems (at most 20 robots and 64 tasks),
-/// starting from ITAGS's solution; at the time limit, the best found.
-///
-/// ```
-/// use itags::allocate::{exact_with, SearchOptions};
-/// use itags::motion::Motion;
-/// let (problem, _) = itags::Problem::load(std::path::Path::new("../../examples/tiny.json")).unwrap();
-/// let options = SearchOptions::default();
-/// let motion = Motion::new(&problem, options.planner, options.seed);
-/// let outcome = exact_with(&problem, &motion, &options, |_| {});
-/// assert!(outcome.stats.exact.unwrap().proven_optimal);
-/// assert_eq!(outcome.solution.makespan, Some(outcome.stats.lower_bound));
-/// ```
-pub fn exact_with(
+/// [`exact`] with a motion layer of the caller's (through
+/// `Solver::with_motion`).
+pub(crate) fn exact_with(
     problem: &Problem,
     motion: &Motion,
     options: &SearchOptions,
@@ -446,7 +444,8 @@ pub fn exact_with(
 /// [`search`] with a motion layer of the caller's (a planner of their own,
 /// see [`Motion::with_planner`], or one shared between runs);
 /// `options.planner` and `options.seed` are then only recorded in the stats.
-pub fn search_with(
+/// The public way in is `Solver::with_motion`.
+pub(crate) fn search_with(
     problem: &Problem,
     motion: &Motion,
     options: &SearchOptions,

@@ -378,8 +378,12 @@ pub fn run(problem: &Problem, options: &BaselineOptions) -> BaselineRun {
 
 /// [`run`] with a motion layer of the caller's (a planner of their own, or
 /// one shared between runs); `options.planner` and `options.seed` are then
-/// only recorded in the stats.
-pub fn run_with(problem: &Problem, motion: &Motion, options: &BaselineOptions) -> BaselineRun {
+/// only recorded in the stats. The public way in is `Solver::with_motion`.
+pub(crate) fn run_with(
+    problem: &Problem,
+    motion: &Motion,
+    options: &BaselineOptions,
+) -> BaselineRun {
     run_from(problem, motion, options, Instant::now())
 }
 

@@ -206,14 +206,10 @@ pub fn solve_options(
     }
 }
 
-/// Solves `problem` (named `name`) with `config` under `limits`.
-pub fn run(name: &str, problem: &Problem, config: &Config, limits: RunLimits, seed: u64) -> Record {
-    run_with(name, problem, config, (limits, seed), None)
-}
-
-/// [`run`], ended early when `cancel` is raised (the record then says
+/// Solves `problem` (named `name`) with `config` under `limits` and
+/// `seed`; ended early when `cancel` is raised (the record then says
 /// `limit`, cancelled by the caller).
-pub fn run_with(
+pub fn run(
     name: &str,
     problem: &Problem,
     config: &Config,

@@ -384,11 +384,11 @@ mod tests {
         assert_eq!((fresh.runs.len(), fresh.done, fresh.share), (9, 0, 9));
         let (i, c) = all[4];
         let (name, problem) = &plan.problems[i];
-        let record = super::super::run(name, problem, c, plan.limits, plan.seed);
+        let record = super::super::run(name, problem, c, (plan.limits, plan.seed), None);
         let left = plan.todo(std::slice::from_ref(&record)).unwrap();
         assert_eq!((left.runs.len(), left.done), (8, 1));
         assert!(!left.runs.contains(&(i, c)));
-        let other = super::super::run(name, problem, c, plan.limits, 8);
+        let other = super::super::run(name, problem, c, (plan.limits, 8), None);
         let Err(Differs(differ)) = plan.todo(&[other]) else {
             panic!("a run with another seed is not done");
         };
