@@ -117,40 +117,53 @@ fn solvable(file: &ProblemFile) -> bool {
 }
 
 /// Why a generator cannot have its options, or cannot make solvable
-/// problems. Options are named by their [`DomainOptions`] field.
-#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+/// problems. Options are named by their [`DomainOptions`] field (the
+/// Python keyword); [`GeneratorError::spelled`] names them another way.
+#[derive(Clone, Debug, PartialEq)]
 pub enum GeneratorError {
     /// An option of the mrta domain given for another.
-    #[error("{0} is for mrta only, not {1}")]
     MrtaOnly(&'static str, Domain),
     /// `roof_survivors` outside [0, 1].
-    #[error("roof_survivors: {0} is not a share between 0 and 1")]
     Share(f64),
     /// `roof_survivors` for a domain other than icra2021.
-    #[error("roof_survivors is for icra2021 only ({} {})", .0, if *.0 == Domain::Emergency { "has roof sites of its own" } else { "has no survivors" })]
     RoofsIcra2021Only(Domain),
     /// An icra2021 team smaller than its tasks need (the smallest size given).
-    #[error(
-        "icra2021 needs at least {} robots: its tasks need up to 4.9 payload, and the first two robots carry 7.5 together (5 when survivors are on roofs); the team size starts at {start}",
-        icra2021::MIN_ROBOTS,
-        start = .0
-    )]
     TooFewRobots(usize),
 }
 
 impl GeneratorError {
     /// The error with its option named in `name`'s words (`--return-depot`).
     pub fn spelled(&self, name: impl Fn(&str) -> String) -> String {
-        let text = self.to_string();
-        match self {
-            GeneratorError::MrtaOnly(option, _) => text.replacen(option, &name(option), 1),
-            GeneratorError::Share(_) | GeneratorError::RoofsIcra2021Only(_) => {
-                text.replacen("roof_survivors", &name("roof_survivors"), 1)
+        let roof = || name("roof_survivors");
+        match *self {
+            GeneratorError::MrtaOnly(option, domain) => {
+                format!("{} is for mrta only, not {domain}", name(option))
             }
-            GeneratorError::TooFewRobots(_) => text,
+            GeneratorError::Share(share) => {
+                format!("{}: {share} is not a share between 0 and 1", roof())
+            }
+            GeneratorError::RoofsIcra2021Only(domain) => {
+                let why = match domain {
+                    Domain::Emergency => "has roof sites of its own",
+                    _ => "has no survivors",
+                };
+                format!("{} is for icra2021 only ({domain} {why})", roof())
+            }
+            GeneratorError::TooFewRobots(start) => format!(
+                "icra2021 needs at least {} robots: its tasks need up to 4.9 payload, and the first two robots carry 7.5 together (5 when survivors are on roofs); the team size starts at {start}",
+                icra2021::MIN_ROBOTS
+            ),
         }
     }
 }
+
+impl std::fmt::Display for GeneratorError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.spelled(str::to_string))
+    }
+}
+
+impl std::error::Error for GeneratorError {}
 
 /// The options of one domain, as the flags of `itags generate` and the
 /// keywords of `itags.generate` give them; `None` (and `false`) keep the

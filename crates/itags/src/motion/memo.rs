@@ -51,7 +51,7 @@ impl<A> Memo<A> {
             Memo::Dense { n, slots } => f(&slots[i * n - i * (i + 1) / 2 + j]),
             Memo::Hashed(shards) => {
                 let key = ((i as u64) << 32) | j as u64;
-                let shard = &shards[(mix(key) >> 58) as usize % SHARDS];
+                let shard = &shards[shard_of(key)];
                 let slot = {
                     let mut map = shard.lock().unwrap_or_else(|e| e.into_inner());
                     map.entry(key).or_default().clone()
@@ -60,6 +60,13 @@ impl<A> Memo<A> {
             }
         }
     }
+}
+
+/// The shard of a pair: from a hash other than the map's own, whose top
+/// bits the map keeps in its tags, so that the keys of one shard still
+/// differ there.
+fn shard_of(key: u64) -> usize {
+    (key.wrapping_mul(0xD6E8_FEB8_6659_FD93) >> 58) as usize % SHARDS
 }
 
 /// Spreads a pair key over 64 bits (a multiplicative hash: pairs are

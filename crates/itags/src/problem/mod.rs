@@ -45,9 +45,7 @@ pub use solver::{Algorithm, PlannerKind, SolverDefaults};
 pub use traits::TRAIT_TOLERANCE;
 
 use crate::geometry::Point;
-use crate::world::Map;
-
-use crate::world::{SpaceId, id_type};
+use crate::world::{Map, SpaceId, id_type};
 
 id_type!(
     /// A column of the trait matrices.
